@@ -1,0 +1,136 @@
+"""The closed loop: scenario → world → (plan every period → advance) → run record.
+
+The same :func:`simulate` serves a whole run and the explanation engine's ahead-of-time fork, so a
+fork from any time gives exactly what running on would.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from colav_explain.errors import Problem, ScenarioError
+from colav_explain.planner.params import SbmpcParams
+from colav_explain.planner.sbmpc import NOMINAL_MEMORY, PlannerMemory, PlanResult, plan
+from colav_explain.scenario.model import Scenario
+from colav_explain.sim.state import readonly
+from colav_explain.sim.world import World, initial_world, observe, step
+
+Array = NDArray[np.float64]
+
+
+def build_params(scenario: Scenario) -> SbmpcParams:
+    """Default planner parameters with the scenario's ``planner`` overrides, checked against the scenario."""
+    params = SbmpcParams().replace(scenario.planner, scenario.source)
+    ratio = params.period_s / scenario.time_step_s
+    if abs(ratio - round(ratio)) > 1e-9:
+        raise ScenarioError(Problem(scenario.source, "time_step_s",
+                                    f"expected a time step that divides the planner period "
+                                    f"({params.period_s:g} s), got {scenario.time_step_s:g} s"))
+    return params
+
+
+@dataclass(frozen=True, slots=True)
+class LoopState:
+    """A point of the closed loop that can be forked: the world, the planner memory, the offsets in force."""
+
+    world: World
+    memory: PlannerMemory
+    course_offset_rad: float
+    speed_factor: float
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class RunRecord:
+    """A whole closed-loop run: time series of every ship and every plan."""
+
+    scenario: Scenario
+    params: SbmpcParams
+    times_s: Array
+    own_north_m: Array
+    own_east_m: Array
+    own_course_rad: Array
+    own_speed_mps: Array
+    target_ids: tuple[str, ...]
+    targets_north_m: Array
+    """(n_targets, n_times)."""
+    targets_east_m: Array
+    targets_course_rad: Array
+    targets_speed_mps: Array
+    plans: tuple[PlanResult, ...]
+    states: tuple[LoopState, ...]
+    """The loop state just before each plan (what a fork at that plan starts from)."""
+
+    def plan_index_at(self, time_s: float) -> int:
+        """Index of the last plan at or before ``time_s``."""
+        times = np.array([p.time_s for p in self.plans])
+        return max(int(np.searchsorted(times, time_s + 1e-9, side="right")) - 1, 0)
+
+
+def initial_state(scenario: Scenario) -> LoopState:
+    """The loop state at t = 0: nothing planned yet, following the autopilot."""
+    return LoopState(initial_world(scenario), NOMINAL_MEMORY, 0.0, 1.0)
+
+
+def simulate(state: LoopState, params: SbmpcParams, dt_s: float, until_s: float,
+             stop: Callable[[PlanResult], bool] | None = None,
+             on_step: Callable[[World], None] | None = None,
+             on_plan: Callable[[LoopState, PlanResult], None] | None = None) -> tuple[LoopState, PlanResult | None]:
+    """Run the closed loop from ``state`` until ``until_s`` or until ``stop(plan)`` is true.
+
+    A plan is made whenever the time is a multiple of the planner period. Returns the state reached
+    and the plan that stopped the loop (None if none did).
+    """
+    steps_per_plan = round(params.period_s / dt_s)
+    world, memory = state.world, state.memory
+    offset, factor = state.course_offset_rad, state.speed_factor
+    k = round(world.time_s / dt_s)
+    while world.time_s <= until_s + 1e-9:
+        if k % steps_per_plan == 0:
+            before = LoopState(world, memory, offset, factor)
+            result = plan(observe(world), memory, params)
+            if on_plan is not None:
+                on_plan(before, result)
+            memory = result.memory_out
+            offset, factor = result.chosen_course_offset_rad, result.chosen_speed_factor
+            if stop is not None and stop(result):
+                return LoopState(world, memory, offset, factor), result
+        if on_step is not None:
+            on_step(world)
+        if world.time_s + dt_s > until_s + 1e-9:
+            break
+        world = step(world, offset, factor, dt_s)
+        k += 1
+    return LoopState(world, memory, offset, factor), None
+
+
+def run_scenario(scenario: Scenario, params: SbmpcParams | None = None) -> RunRecord:
+    """Run a scenario's closed loop over its whole duration."""
+    params = params if params is not None else build_params(scenario)
+    worlds: list[World] = []
+    plans: list[PlanResult] = []
+    states: list[LoopState] = []
+
+    def keep_plan(before: LoopState, result: PlanResult) -> None:
+        states.append(before)
+        plans.append(result)
+
+    simulate(initial_state(scenario), params, scenario.time_step_s, scenario.duration_s,
+             on_step=worlds.append, on_plan=keep_plan)
+    own = [w.own for w in worlds]
+    tg = [w.targets for w in worlds]
+    n_t = len(scenario.targets)
+
+    def stack(attr: str) -> Array:
+        return readonly(np.array([getattr(t, attr) for t in tg]).T.reshape(n_t, len(worlds)))
+
+    return RunRecord(
+        scenario=scenario, params=params, times_s=readonly([w.time_s for w in worlds]),
+        own_north_m=readonly([o.north_m for o in own]), own_east_m=readonly([o.east_m for o in own]),
+        own_course_rad=readonly([o.course_rad for o in own]), own_speed_mps=readonly([o.speed_mps for o in own]),
+        target_ids=tuple(t.id for t in scenario.targets), targets_north_m=stack("north_m"),
+        targets_east_m=stack("east_m"), targets_course_rad=stack("course_rad"), targets_speed_mps=stack("speed_mps"),
+        plans=tuple(plans), states=tuple(states))

@@ -1,0 +1,173 @@
+"""The seven SB-MPC cost terms, one function each, as arrays over candidates; plus their measures.
+
+Cost terms (costs are minimised; every term is ≥ 0):
+
+- ``collision`` f_DO = max_i max_t C_i(t) R_i(t), R = (d_safe,i / d)^q / t^p where d ≤ d_safe,i, else 0;
+  C = K_coll |v_own − v_i|² (Johansen et al. 2016, with d_safe,i in the numerator).
+- ``colregs`` f_CLRG = κ if the candidate violates the rule of any relevant target (head-on: passing
+  starboard to starboard or turning to port; crossing give-way: crossing ahead or turning to port;
+  crossing stand-on: turning to port, Rule 17(c)), else 0.
+- ``transition`` f_Trans = κ_TC if any relevant target triggers a Hagen et al. 2018 transition:
+  switching sides while overtaking or being overtaken, a port move in a starboard crossing, a head-on
+  target moving from port to starboard.
+- ``speed_deviation`` f_Uref = K_P (1 − P); ``course_deviation`` f_χref = K_χ χ_ca² (side-dependent K_χ).
+- ``speed_change`` f_ΔU = K_ΔP |P − P_last|; ``course_change`` f_Δχ = K_Δχ (χ_ca − χ_last)², K_Δχ by the
+  side of the change.
+
+The total is the plain sum of the seven terms (linearly additive, as the paper requires). The original
+SB-MPC takes max_i max_t of (C R + κ μ + κ_TC τ) instead; see ``docs/planner.md``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from colav_explain.planner import encounter as enc
+from colav_explain.planner.params import SbmpcParams
+from colav_explain.planner.prediction import OwnPrediction
+from colav_explain.units import wrap_to_pi
+
+Array = NDArray[np.float64]
+
+COST_NAMES = ("collision", "colregs", "transition", "speed_deviation", "course_deviation", "speed_change",
+              "course_change")
+"""The seven cost components, in the order they are summed."""
+
+NO_VIOLATION, VIOLATION_STARBOARD_PASSING, VIOLATION_PORT_TURN, VIOLATION_CROSSING_AHEAD = range(4)
+VIOLATIONS = ("none", "starboard-to-starboard passing", "turn to port", "crossing ahead")
+"""Why a candidate violates a target's rule; index = violation code."""
+NO_TRANSITION, TRANSITION_SIDE_SWITCH, TRANSITION_PORT_MOVE, TRANSITION_PORT_TO_STARBOARD = range(4)
+TRANSITIONS = ("none", "switching sides while overtaking", "port move in a starboard crossing",
+               "head-on target moving from port to starboard")
+"""Which Hagen-2018 transition a candidate triggers; index = transition code."""
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class Measures:
+    """The quantities that give the costs meaning, per candidate (k) and target (i)."""
+
+    cpa_m: Array
+    """(k, i) CPA distance along the candidate's prediction."""
+    tcpa_s: Array
+    """(k, i) time of that CPA after the planning time."""
+    side_at_cpa: NDArray[np.int64]
+    """(k, i) +1: target passes on own starboard side, −1: on own port side."""
+    crosses_ahead: NDArray[np.bool_]
+    """(k, i) own ship is ahead of the target's beam at CPA (passes ahead of its bow)."""
+    violation: NDArray[np.int64]
+    """(k, i) violation code (index into :data:`VIOLATIONS`), 0 when compliant or not relevant."""
+    transition: NDArray[np.int64]
+    """(k, i) transition code (index into :data:`TRANSITIONS`)."""
+    hazard: Array
+    """(k, i) max_t C R for the target (0 if not relevant)."""
+    hazard_time_s: Array
+    """(k, i) time of that maximum (nan if none)."""
+
+
+def _readonly(*arrays: NDArray) -> tuple[NDArray, ...]:
+    for a in arrays:
+        a.setflags(write=False)
+    return arrays
+
+
+def measure(pred: OwnPrediction, targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array,
+            targets_ve_mps: Array, targets_course_rad: Array, safe_distance_m: Array, relevant: NDArray[np.bool_],
+            encounter: enc.Encounter, own_course_rad: float, course_offsets_rad: Array,
+            params: SbmpcParams) -> Measures:
+    """Evaluate CPA, passing geometry, hazard, violations and transitions for every candidate × target."""
+    tn, te = targets_north_m, targets_east_m                                    # (i, j)
+    dn = tn[None, :, :] - pred.north_m[:, None, :]                              # (k, i, j)
+    de = te[None, :, :] - pred.east_m[:, None, :]
+    d2 = dn * dn + de * de
+    j_cpa = np.argmin(d2, axis=2)                                               # (k, i)
+    k_idx, i_idx = np.indices(j_cpa.shape)
+    cpa = np.sqrt(d2[k_idx, i_idx, j_cpa])
+    tcpa = pred.time_s[j_cpa]
+    # hazard C R on samples j >= 1 inside the safety distance of relevant targets
+    safe2 = np.square(safe_distance_m)[None, :, None]
+    inside = (d2 <= safe2) & relevant[None, :, None]
+    inside[:, :, 0] = False
+    hazard_kij = np.zeros_like(d2)
+    if inside.any():
+        k, i, j = np.nonzero(inside)
+        rel_vn = pred.velocity_north_mps[k, j] - targets_vn_mps[i]
+        rel_ve = pred.velocity_east_mps[k, j] - targets_ve_mps[i]
+        ratio = safe2[0, i, 0] / np.maximum(d2[k, i, j], 1.0)
+        risk = ratio ** (0.5 * params.q_exponent) / pred.time_s[j] ** params.p_exponent
+        hazard_kij[k, i, j] = params.k_coll * (rel_vn * rel_vn + rel_ve * rel_ve) * risk
+    j_haz = np.argmax(hazard_kij, axis=2)
+    hazard = hazard_kij[k_idx, i_idx, j_haz]
+    hazard_time = np.where(hazard > 0.0, pred.time_s[j_haz], np.nan)
+    # passing geometry at CPA
+    vn_c, ve_c = pred.velocity_north_mps[k_idx, j_cpa], pred.velocity_east_mps[k_idx, j_cpa]
+    heading = np.where(np.hypot(vn_c, ve_c) > 0.1, np.arctan2(ve_c, vn_c), own_course_rad)
+    rel_n, rel_e = dn[k_idx, i_idx, j_cpa], de[k_idx, i_idx, j_cpa]
+    beta = wrap_to_pi(np.arctan2(rel_e, rel_n) - heading)
+    side = np.where(beta >= 0.0, 1, -1).astype(np.int64)
+    t_course = targets_course_rad[None, :]
+    crosses_ahead = (-rel_n * np.cos(t_course) - rel_e * np.sin(t_course)) > 0.0
+    aspect_cpa = wrap_to_pi(np.arctan2(-rel_e, -rel_n) - t_course)
+    # COLREG violation and transitions, counted for relevant targets passing within d_close
+    sit = encounter.situation[None, :]
+    close = relevant[None, :] & (cpa < params.d_close_m)
+    port_turn = (course_offsets_rad < 0.0)[:, None]
+    violation = np.full(cpa.shape, NO_VIOLATION, dtype=np.int64)
+    head_on, give_way = sit == enc.HEAD_ON, sit == enc.CROSSING_GIVE_WAY
+    violation = np.where(head_on & port_turn, VIOLATION_PORT_TURN, violation)
+    violation = np.where(head_on & (side > 0), VIOLATION_STARBOARD_PASSING, violation)
+    violation = np.where(give_way & port_turn, VIOLATION_PORT_TURN, violation)
+    violation = np.where(give_way & crosses_ahead, VIOLATION_CROSSING_AHEAD, violation)
+    violation = np.where((sit == enc.CROSSING_STAND_ON) & port_turn, VIOLATION_PORT_TURN, violation)
+    violation = np.where(close, violation, NO_VIOLATION)
+    start_starboard = (encounter.relative_bearing_rad >= 0.0)[None, :]
+    start_aspect_starboard = (encounter.aspect_rad >= 0.0)[None, :]
+    transition = np.full(cpa.shape, NO_TRANSITION, dtype=np.int64)
+    transition = np.where((sit == enc.OVERTAKING) & ((side > 0) != start_starboard), TRANSITION_SIDE_SWITCH,
+                          transition)
+    transition = np.where((sit == enc.OVERTAKEN) & ((aspect_cpa >= 0.0) != start_aspect_starboard),
+                          TRANSITION_SIDE_SWITCH, transition)
+    transition = np.where(give_way & start_starboard & (side > 0) & port_turn, TRANSITION_PORT_MOVE, transition)
+    transition = np.where(head_on & ~start_starboard & (side > 0), TRANSITION_PORT_TO_STARBOARD, transition)
+    transition = np.where(close, transition, NO_TRANSITION)
+    return Measures(*_readonly(cpa, tcpa, side, crosses_ahead, violation, transition, hazard, hazard_time))
+
+
+def collision_cost(m: Measures) -> Array:
+    """f_DO: the largest C·R over relevant targets and samples."""
+    return m.hazard.max(axis=1, initial=0.0)
+
+
+def colregs_cost(m: Measures, params: SbmpcParams) -> Array:
+    """f_CLRG = κ when the candidate violates any relevant target's COLREG rule."""
+    return params.kappa * (m.violation != NO_VIOLATION).any(axis=1)
+
+
+def transition_cost(m: Measures, params: SbmpcParams) -> Array:
+    """f_Trans = κ_TC when the candidate triggers any Hagen-2018 transition."""
+    return params.kappa_tc * (m.transition != NO_TRANSITION).any(axis=1)
+
+
+def speed_deviation_cost(speed_factors: Array, params: SbmpcParams) -> Array:
+    """f_Uref = K_P (1 − P)."""
+    return params.k_p * (1.0 - speed_factors)
+
+
+def course_deviation_cost(course_offsets_rad: Array, params: SbmpcParams) -> Array:
+    """f_χref = K_χ χ_ca², with K_χ for starboard or port offsets."""
+    weight = np.where(course_offsets_rad >= 0.0, params.k_chi_starboard, params.k_chi_port)
+    return weight * course_offsets_rad**2
+
+
+def speed_change_cost(speed_factors: Array, last_speed_factor: float, params: SbmpcParams) -> Array:
+    """f_ΔU = K_ΔP |P − P_last|."""
+    return params.k_dp * np.abs(speed_factors - last_speed_factor)
+
+
+def course_change_cost(course_offsets_rad: Array, last_course_offset_rad: float, params: SbmpcParams) -> Array:
+    """f_Δχ = K_Δχ (χ_ca − χ_last)², K_Δχ for a change to starboard or to port."""
+    change = course_offsets_rad - last_course_offset_rad
+    weight = np.where(change >= 0.0, params.k_dchi_starboard, params.k_dchi_port)
+    return weight * change**2

@@ -1,0 +1,138 @@
+"""SB-MPC parameters: one frozen object, unit-suffixed fields, defaults with their sources.
+
+Weights follow I. B. Hagen's 2016 SB-MPC code (the tuning closest to Johansen et al. 2016), the
+transitional weight and side-dependent course weights follow Tengesdal's PSB-MPC library (citing
+Hagen et al. 2018). See ``docs/planner.md`` for the table and the reasons for each change.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, fields
+from typing import Any
+
+from colav_explain.errors import Problem, ScenarioError
+
+
+def _deg_range(start: int, stop: int, step: int) -> tuple[float, ...]:
+    return tuple(math.radians(v) for v in range(start, stop + 1, step))
+
+
+@dataclass(frozen=True, slots=True)
+class SbmpcParams:
+    """Parameters of :func:`colav_explain.planner.sbmpc.plan`. Immutable; the planner never writes to them."""
+
+    course_offsets_rad: tuple[float, ...] = _deg_range(-90, 90, 15)
+    """Candidate course offsets χ_ca added to the autopilot course reference (13: −90°…+90° in 15°)."""
+    speed_factors: tuple[float, ...] = (1.0, 0.5, 0.0)
+    """Candidate speed factors P multiplying the autopilot speed reference."""
+    period_s: float = 5.0
+    """Re-planning period; the own ship tracks the chosen behaviour this long (paper, §2.4)."""
+    horizon_s: float = 300.0
+    """Prediction horizon T."""
+    sample_step_s: float = 0.5
+    """Cost sampling step Δt (T / Δt = 600 samples)."""
+    prediction_step_s: float = 2.5
+    """Integration step of the own-ship rollouts (RK4, LOS in the loop); sampled by cubic Hermite."""
+    d_init_m: float = 1000.0
+    """A target closer than this, and not yet passed, activates the planner (colav-simulator default)."""
+    d_close_m: float = 1000.0
+    """COLREG and transitional terms count only for CPAs closer than this."""
+    d_safe_m: float = 150.0
+    """Safety distance between hull ends; d_safe,i = d_safe + (L_own + L_i) / 2."""
+    k_coll: float = 0.5
+    """K_coll in C = K_coll |v_own − v_i|² (Hagen 2016: 0.5)."""
+    p_exponent: float = 1.0
+    """p in R = (d_safe,i / d)^q / t^p."""
+    q_exponent: float = 4.0
+    """q in R = (d_safe,i / d)^q / t^p."""
+    kappa: float = 3.0
+    """κ, the COLREG violation weight (Hagen 2016: 3)."""
+    kappa_tc: float = 20.0
+    """κ_TC, the transitional cost weight (Tengesdal's PSB-MPC, after Hagen et al. 2018: 20)."""
+    k_p: float = 2.5
+    """K_P in f_Uref = K_P (1 − P)."""
+    k_chi_starboard: float = 1.3
+    """K_χ for starboard offsets in f_χref = K_χ χ²."""
+    k_chi_port: float = 1.6
+    """K_χ for port offsets (a port turn is penalised more, PSB-MPC)."""
+    k_dp: float = 2.0
+    """K_ΔP in f_ΔU = K_ΔP |P − P_last|."""
+    k_dchi_starboard: float = 0.9
+    """K_Δχ for a change to starboard in f_Δχ = K_Δχ (χ − χ_last)²."""
+    k_dchi_port: float = 1.2
+    """K_Δχ for a change to port."""
+    head_on_angle_rad: float = math.radians(22.5)
+    """φ_HO: courses within this of reciprocal, target within it of right ahead, make a head-on."""
+    overtaking_angle_rad: float = math.radians(112.5)
+    """A ship seen more than this from the other's bow is abaft its beam (Rule 13: 22.5° abaft)."""
+    moving_speed_mps: float = 0.25
+    """Below this a ship counts as stationary (no head-on, crossing or overtaking)."""
+
+    def __post_init__(self) -> None:
+        problems = []
+        positive = ("period_s", "horizon_s", "sample_step_s", "prediction_step_s", "d_init_m", "d_close_m",
+                    "d_safe_m", "head_on_angle_rad", "overtaking_angle_rad", "q_exponent")
+        for name in positive:
+            value = getattr(self, name)
+            if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
+                problems.append((name, f"expected a positive finite number, got {value!r}"))
+        for name in ("k_coll", "p_exponent", "kappa", "kappa_tc", "k_p", "k_chi_starboard", "k_chi_port",
+                     "k_dp", "k_dchi_starboard", "k_dchi_port", "moving_speed_mps"):
+            value = getattr(self, name)
+            if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
+                problems.append((name, f"expected a non-negative finite number, got {value!r}"))
+        offsets, factors = self.course_offsets_rad, self.speed_factors
+        if not offsets or any(not math.isfinite(v) or abs(v) > math.pi / 2 + 1e-9 for v in offsets):
+            problems.append(("course_offsets_rad", "expected a non-empty list of offsets within ±π/2 rad"))
+        elif 0.0 not in offsets:
+            problems.append(("course_offsets_rad", "expected 0.0 among the offsets (the nominal candidate)"))
+        if not factors or any(not math.isfinite(v) or not 0.0 <= v <= 1.0 for v in factors):
+            problems.append(("speed_factors", "expected a non-empty list of factors in [0, 1]"))
+        elif 1.0 not in factors:
+            problems.append(("speed_factors", "expected 1.0 among the factors (the nominal candidate)"))
+        if len(set(offsets)) != len(offsets) or len(set(factors)) != len(factors):
+            problems.append(("course_offsets_rad", "expected distinct offsets and distinct speed factors"))
+        if not problems and self.sample_step_s > self.prediction_step_s + 1e-12:
+            problems.append(("sample_step_s", "expected sample_step_s <= prediction_step_s"))
+        if problems:
+            raise ScenarioError([Problem("<params>", f"planner.{n}", m) for n, m in problems])
+
+    @property
+    def n_samples(self) -> int:
+        """Number of cost samples over the horizon."""
+        return round(self.horizon_s / self.sample_step_s)
+
+    def to_dict(self) -> dict[str, Any]:
+        """All fields as plain JSON-ready values (tuples become lists)."""
+        return {f.name: list(v) if isinstance(v := getattr(self, f.name), tuple) else v for f in fields(self)}
+
+    def replace(self, overrides: dict[str, Any], source: str = "<params>") -> SbmpcParams:
+        """A copy with fields overridden by name; unknown names and wrong types raise ``ScenarioError``."""
+        names = {f.name: f for f in fields(self)}
+        problems, clean = [], {}
+        for key, value in overrides.items():
+            if key not in names:
+                problems.append(Problem(source, f"planner.{key}", "unknown planner parameter; expected one of "
+                                                                  + ", ".join(names)))
+                continue
+            if isinstance(getattr(self, key), tuple):
+                if not isinstance(value, list | tuple) or not all(_is_number(v) for v in value):
+                    problems.append(Problem(source, f"planner.{key}", "expected a list of numbers"))
+                    continue
+                clean[key] = tuple(float(v) for v in value)
+            elif not _is_number(value):
+                problems.append(Problem(source, f"planner.{key}", f"expected a number, got {value!r}"))
+            else:
+                clean[key] = float(value)
+        if problems:
+            raise ScenarioError(problems)
+        try:
+            return dataclasses.replace(self, **clean)
+        except ScenarioError as exc:
+            raise ScenarioError([Problem(source, p.key_path, p.message) for p in exc.problems]) from None
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)

@@ -1,0 +1,73 @@
+"""What the planner observes: the own ship (with its route and model) and the targets, at one time."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from colav_explain.geometry import velocity
+from colav_explain.sim.guidance import RouteGeometry
+from colav_explain.sim.vessel_models import VesselModel
+
+Array = NDArray[np.float64]
+
+
+def readonly(values: object, dtype: type = float) -> NDArray:
+    """A read-only numpy copy of ``values``."""
+    out = np.array(values, dtype=dtype)
+    out.setflags(write=False)
+    return out
+
+
+@dataclass(frozen=True, slots=True)
+class OwnShipState:
+    """Own-ship state as observed by the planner."""
+
+    north_m: float
+    east_m: float
+    course_rad: float
+    speed_mps: float
+    leg_index: int
+    """Active route leg of the LOS autopilot."""
+    route: RouteGeometry
+    model: VesselModel
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class TargetStates:
+    """Target vessels as observed (perfect knowledge, as in the paper): arrays of shape (n_targets,)."""
+
+    ids: tuple[str, ...]
+    north_m: Array
+    east_m: Array
+    course_rad: Array
+    speed_mps: Array
+    length_m: Array
+    width_m: Array
+
+    @staticmethod
+    def build(ids: tuple[str, ...], north_m: object, east_m: object, course_rad: object, speed_mps: object,
+              length_m: object, width_m: object) -> TargetStates:
+        """Build with read-only copies of every array."""
+        return TargetStates(tuple(ids), readonly(north_m), readonly(east_m), readonly(course_rad),
+                            readonly(speed_mps), readonly(length_m), readonly(width_m))
+
+    @property
+    def count(self) -> int:
+        """Number of targets."""
+        return len(self.ids)
+
+    def velocity(self) -> tuple[Array, Array]:
+        """Velocity components (north, east) in m/s."""
+        return velocity(self.course_rad, self.speed_mps)
+
+
+@dataclass(frozen=True, slots=True)
+class Observation:
+    """Everything the planner sees at one planning time."""
+
+    time_s: float
+    own: OwnShipState
+    targets: TargetStates

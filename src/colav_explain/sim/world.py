@@ -1,0 +1,72 @@
+"""The simulated world: initial state from a scenario, observation, and one fixed time step.
+
+``sim`` never imports the planner: the closed loop is assembled in :mod:`colav_explain.pipeline`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from colav_explain.scenario.model import Scenario
+from colav_explain.sim.guidance import RouteGeometry, los_course, update_leg
+from colav_explain.sim.state import Observation, OwnShipState, TargetStates
+from colav_explain.sim.vessel_models import get_model, rk4_step
+
+
+@dataclass(frozen=True, slots=True)
+class World:
+    """The full simulation state at one time (immutable; ``step`` returns a new one)."""
+
+    time_s: float
+    own: OwnShipState
+    targets: TargetStates
+
+
+def initial_world(scenario: Scenario) -> World:
+    """The world at t = 0 of a scenario."""
+    spec = scenario.own_ship
+    model = get_model(spec.model, scenario.source)
+    route = RouteGeometry.from_waypoints(
+        spec.route.waypoints_m, spec.route.speed_mps,
+        spec.route.lookahead_m if spec.route.lookahead_m is not None else model.lookahead_m,
+        spec.route.acceptance_radius_m if spec.route.acceptance_radius_m is not None else model.acceptance_radius_m)
+    leg = int(update_leg(route, spec.north_m, spec.east_m, 0))
+    own = OwnShipState(spec.north_m, spec.east_m, spec.course_rad, spec.speed_mps, leg, route, model)
+    t = scenario.targets
+    targets = TargetStates.build(tuple(x.id for x in t), [x.north_m for x in t], [x.east_m for x in t],
+                                 [x.course_rad for x in t], [x.speed_mps for x in t], [x.length_m for x in t],
+                                 [x.width_m for x in t])
+    return World(0.0, own, targets)
+
+
+def observe(world: World) -> Observation:
+    """What the own ship's planner perceives (perfect knowledge of the targets)."""
+    return Observation(world.time_s, world.own, world.targets)
+
+
+def autopilot_references(world: World) -> tuple[float, float, int]:
+    """LOS course reference (rad), speed reference (m/s) and active leg at the world's time."""
+    own = world.own
+    leg = int(update_leg(own.route, own.north_m, own.east_m, own.leg_index))
+    return float(los_course(own.route, own.north_m, own.east_m, leg)), own.route.speed_mps, leg
+
+
+def step(world: World, course_offset_rad: float, speed_factor: float, dt_s: float) -> World:
+    """Advance by ``dt_s``: the own ship under LOS + offsets (RK4), the targets in straight lines."""
+    course_ref, speed_ref, leg = autopilot_references(world)
+    own = world.own
+    n, e, c, u = rk4_step(own.north_m, own.east_m, own.course_rad, own.speed_mps, course_ref + course_offset_rad,
+                          speed_ref * speed_factor, own.model, dt_s)
+    new_own = replace(own, north_m=float(n), east_m=float(e), course_rad=float(c), speed_mps=float(u), leg_index=leg)
+    tg = world.targets
+    vn, ve = tg.velocity()
+    new_targets = TargetStates.build(tg.ids, tg.north_m + vn * dt_s, tg.east_m + ve * dt_s, tg.course_rad,
+                                     tg.speed_mps, tg.length_m, tg.width_m)
+    return World(world.time_s + dt_s, new_own, new_targets)
+
+
+def separation_m(world: World) -> np.ndarray:
+    """Distance from own ship to every target."""
+    return np.hypot(world.targets.north_m - world.own.north_m, world.targets.east_m - world.own.east_m)
