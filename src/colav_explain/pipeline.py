@@ -14,7 +14,7 @@ from numpy.typing import NDArray
 
 from colav_explain.errors import Problem, ScenarioError
 from colav_explain.planner.params import SbmpcParams
-from colav_explain.planner.sbmpc import NOMINAL_MEMORY, PlannerMemory, PlanResult, plan
+from colav_explain.planner.sbmpc import NOMINAL_MEMORY, PlannerMemory, PlanResult, is_active, plan
 from colav_explain.scenario.model import Scenario
 from colav_explain.sim.state import readonly
 from colav_explain.sim.world import World, initial_world, observe, step
@@ -78,18 +78,23 @@ def initial_state(scenario: Scenario) -> LoopState:
 def simulate(state: LoopState, params: SbmpcParams, dt_s: float, until_s: float,
              stop: Callable[[PlanResult], bool] | None = None,
              on_step: Callable[[World], None] | None = None,
-             on_plan: Callable[[LoopState, PlanResult], None] | None = None) -> tuple[LoopState, PlanResult | None]:
+             on_plan: Callable[[LoopState, PlanResult], None] | None = None,
+             skip_inactive: bool = False) -> tuple[LoopState, PlanResult | None]:
     """Run the closed loop from ``state`` until ``until_s`` or until ``stop(plan)`` is true.
 
-    A plan is made whenever the time is a multiple of the planner period. Returns the state reached
-    and the plan that stopped the loop (None if none did).
+    A plan is made whenever the time is a multiple of the planner period. With ``skip_inactive`` a
+    plan whose planner is inactive is not built: its outcome is known (the nominal candidate, memory
+    reset), so only the decision is applied. Returns the state reached and the plan that stopped the
+    loop (None if none did).
     """
     steps_per_plan = round(params.period_s / dt_s)
     world, memory = state.world, state.memory
     offset, factor = state.course_offset_rad, state.speed_factor
     k = round(world.time_s / dt_s)
     while world.time_s <= until_s + 1e-9:
-        if k % steps_per_plan == 0:
+        if k % steps_per_plan == 0 and skip_inactive and not is_active(observe(world), params):
+            memory, offset, factor = NOMINAL_MEMORY, 0.0, 1.0
+        elif k % steps_per_plan == 0:
             before = LoopState(world, memory, offset, factor)
             result = plan(observe(world), memory, params)
             if on_plan is not None:

@@ -1,0 +1,5 @@
+"""The contrastive explanation engine (paper §2.3 and §3): fact, foils, F_exp, f_exp, MSX, text."""
+
+from colav_explain.explain.api import Explanation, ask_run, explain, explain_plan, explain_run
+
+__all__ = ["Explanation", "ask_run", "explain", "explain_plan", "explain_run"]

@@ -1,0 +1,1 @@
+"""planner layer of colav_explain (see docs/architecture.md)."""

@@ -122,15 +122,19 @@ def measure(pred: OwnPrediction, targets_north_m: Array, targets_east_m: Array, 
     violation = np.where(give_way & crosses_ahead, VIOLATION_CROSSING_AHEAD, violation)
     violation = np.where((sit == enc.CROSSING_STAND_ON) & port_turn, VIOLATION_PORT_TURN, violation)
     violation = np.where(close, violation, NO_VIOLATION)
-    start_starboard = (encounter.relative_bearing_rad >= 0.0)[None, :]
-    start_aspect_starboard = (encounter.aspect_rad >= 0.0)[None, :]
+    band = params.side_deadband_rad
+    rel0, asp0 = encounter.relative_bearing_rad, encounter.aspect_rad
+    start_starboard = (rel0 >= 0.0)[None, :]
+    start_aspect_starboard = (asp0 >= 0.0)[None, :]
+    sided = (np.abs(rel0) >= band)[None, :] & (np.abs(rel0) <= np.pi - band)[None, :]
+    aspect_sided = (np.abs(asp0) >= band)[None, :] & (np.abs(asp0) <= np.pi - band)[None, :]
     transition = np.full(cpa.shape, NO_TRANSITION, dtype=np.int64)
-    transition = np.where((sit == enc.OVERTAKING) & ((side > 0) != start_starboard), TRANSITION_SIDE_SWITCH,
+    transition = np.where((sit == enc.OVERTAKING) & sided & ((side > 0) != start_starboard), TRANSITION_SIDE_SWITCH,
                           transition)
-    transition = np.where((sit == enc.OVERTAKEN) & ((aspect_cpa >= 0.0) != start_aspect_starboard),
+    transition = np.where((sit == enc.OVERTAKEN) & aspect_sided & ((aspect_cpa >= 0.0) != start_aspect_starboard),
                           TRANSITION_SIDE_SWITCH, transition)
     transition = np.where(give_way & start_starboard & (side > 0) & port_turn, TRANSITION_PORT_MOVE, transition)
-    transition = np.where(head_on & ~start_starboard & (side > 0), TRANSITION_PORT_TO_STARBOARD, transition)
+    transition = np.where(head_on & ~start_starboard & sided & (side > 0), TRANSITION_PORT_TO_STARBOARD, transition)
     transition = np.where(close, transition, NO_TRANSITION)
     return Measures(*_readonly(cpa, tcpa, side, crosses_ahead, violation, transition, hazard, hazard_time))
 

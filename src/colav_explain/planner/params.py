@@ -33,10 +33,10 @@ class SbmpcParams:
     """Prediction horizon T."""
     sample_step_s: float = 0.5
     """Cost sampling step Δt (T / Δt = 600 samples)."""
-    prediction_step_s: float = 2.5
+    prediction_step_s: float = 5.0
     """Integration step of the own-ship rollouts (RK4, LOS in the loop); sampled by cubic Hermite."""
-    d_init_m: float = 1000.0
-    """A target closer than this, and not yet passed, activates the planner (colav-simulator default)."""
+    d_init_m: float = 1500.0
+    """A target closer than this, and not yet passed, activates the planner (PSB-MPC's d_do_relevant)."""
     d_close_m: float = 1000.0
     """COLREG and transitional terms count only for CPAs closer than this."""
     d_safe_m: float = 150.0
@@ -67,13 +67,15 @@ class SbmpcParams:
     """φ_HO: courses within this of reciprocal, target within it of right ahead, make a head-on."""
     overtaking_angle_rad: float = math.radians(112.5)
     """A ship seen more than this from the other's bow is abaft its beam (Rule 13: 22.5° abaft)."""
+    side_deadband_rad: float = math.radians(10.0)
+    """A target this close to right ahead (or astern) is on neither side for the transitional cost."""
     moving_speed_mps: float = 0.25
     """Below this a ship counts as stationary (no head-on, crossing or overtaking)."""
 
     def __post_init__(self) -> None:
         problems = []
         positive = ("period_s", "horizon_s", "sample_step_s", "prediction_step_s", "d_init_m", "d_close_m",
-                    "d_safe_m", "head_on_angle_rad", "overtaking_angle_rad", "q_exponent")
+                    "d_safe_m", "head_on_angle_rad", "overtaking_angle_rad", "q_exponent", "side_deadband_rad")
         for name in positive:
             value = getattr(self, name)
             if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):

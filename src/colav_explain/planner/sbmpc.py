@@ -120,12 +120,27 @@ def _choose(total: Array, offsets: Array, factors: Array) -> int:
     return int(order[0])
 
 
-def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -> PlanResult:
-    """Evaluate every candidate behaviour and choose the cheapest (see module docstring)."""
+def _encounter(observation: Observation, params: SbmpcParams) -> tuple[Encounter, NDArray[np.bool_]]:
     own, tg = observation.own, observation.targets
     encounter = classify(own.north_m, own.east_m, own.course_rad, own.speed_mps, tg.north_m, tg.east_m,
                          tg.course_rad, tg.speed_mps, params)
-    relevant = readonly((encounter.range_m < params.d_init_m) & (encounter.tcpa_s > 0.0), bool)
+    safe = params.d_safe_m + 0.5 * (own.model.length_m + tg.length_m)
+    passed = (encounter.tcpa_s <= 0.0) & (encounter.range_m > safe)
+    return encounter, readonly((encounter.range_m < params.d_init_m) & ~passed, bool)
+
+
+def is_active(observation: Observation, params: SbmpcParams) -> bool:
+    """Whether any target is relevant: within d_init and not passed (range opening and outside d_safe,i).
+
+    An inactive plan chooses the nominal candidate.
+    """
+    return bool(_encounter(observation, params)[1].any())
+
+
+def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -> PlanResult:
+    """Evaluate every candidate behaviour and choose the cheapest (see module docstring)."""
+    own, tg = observation.own, observation.targets
+    encounter, relevant = _encounter(observation, params)
     active = bool(relevant.any())
     memory_in = memory if active else NOMINAL_MEMORY
     safe = readonly(params.d_safe_m + 0.5 * (own.model.length_m + tg.length_m))

@@ -1,0 +1,1 @@
+"""present layer of colav_explain (see docs/architecture.md)."""

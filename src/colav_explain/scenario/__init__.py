@@ -1,0 +1,1 @@
+"""scenario layer of colav_explain (see docs/architecture.md)."""

@@ -1,0 +1,1 @@
+"""sim layer of colav_explain (see docs/architecture.md)."""

@@ -20,6 +20,7 @@ from colav_explain.errors import Problem, ScenarioError
 from colav_explain.units import rad, wrap_to_pi
 
 Array = NDArray[np.float64]
+_TWO_PI = 2.0 * np.pi
 
 
 @dataclass(frozen=True, slots=True)
@@ -53,7 +54,7 @@ TELEMETRON = VesselModel(
     length_m=8.45, width_m=2.71,
     course_time_constant_s=3.0, speed_time_constant_s=5.0,
     max_turn_rate_rad_s=rad(10.0), max_acceleration_mps2=1.0, max_speed_mps=17.0,
-    lookahead_m=150.0, acceptance_radius_m=30.0,
+    lookahead_m=300.0, acceptance_radius_m=30.0,
 )
 """Telemetron. T_χ 3 s and T_U 5 s are colav-simulator's CSOG defaults; r_max 10°/s lies between its
 4°/s and the kinetic model's 15°/s; U_max 17 m/s from the paper."""
@@ -84,11 +85,11 @@ def get_model(model_id: str, source: str = "<input>", key_path: str = "own_ship.
 def rates(course_rad: Array | float, speed_mps: Array | float, course_cmd_rad: Array | float,
           speed_cmd_mps: Array | float, model: VesselModel) -> tuple[Array, Array]:
     """Course rate (rad/s) and acceleration (m/s²) of the first-order model."""
-    course_rate = np.clip(wrap_to_pi(np.subtract(course_cmd_rad, course_rad)) / model.course_time_constant_s,
-                          -model.max_turn_rate_rad_s, model.max_turn_rate_rad_s)
-    target = np.clip(speed_cmd_mps, 0.0, model.max_speed_mps)
-    accel = np.clip((target - np.asarray(speed_mps)) / model.speed_time_constant_s,
-                    -model.max_acceleration_mps2, model.max_acceleration_mps2)
+    error = (np.subtract(course_cmd_rad, course_rad) + np.pi) % _TWO_PI - np.pi
+    r_max, a_max = model.max_turn_rate_rad_s, model.max_acceleration_mps2
+    course_rate = np.minimum(np.maximum(error * (1.0 / model.course_time_constant_s), -r_max), r_max)
+    target = np.minimum(np.maximum(speed_cmd_mps, 0.0), model.max_speed_mps)
+    accel = np.minimum(np.maximum((target - speed_mps) * (1.0 / model.speed_time_constant_s), -a_max), a_max)
     return course_rate, accel
 
 
