@@ -43,16 +43,16 @@ class SbmpcParams:
     """Safety distance between hull ends; d_safe,i = d_safe + (L_own + L_i) / 2."""
     k_coll: float = 0.5
     """K_coll in C = K_coll |v_own − v_i|² (Hagen 2016: 0.5)."""
-    p_exponent: float = 1.0
-    """p in R = (d_safe,i / d)^q / t^p."""
+    p_exponent: float = 0.5
+    """p in R = (d_safe,i / d)^q / t^p (Johansen 2016: 1; 0.5 acts earlier in multi-vessel encounters)."""
     q_exponent: float = 4.0
     """q in R = (d_safe,i / d)^q / t^p."""
     kappa: float = 3.0
     """κ, the COLREG violation weight (Hagen 2016: 3)."""
     kappa_tc: float = 20.0
     """κ_TC, the transitional cost weight (Tengesdal's PSB-MPC, after Hagen et al. 2018: 20)."""
-    k_p: float = 2.5
-    """K_P in f_Uref = K_P (1 − P)."""
+    k_p: float = 4.0
+    """K_P in f_Uref = K_P (1 − P) (Hagen 2016: 2.5, Autosea: 10.5; 4 keeps turns preferred to slowing)."""
     k_chi_starboard: float = 1.3
     """K_χ for starboard offsets in f_χref = K_χ χ²."""
     k_chi_port: float = 1.6

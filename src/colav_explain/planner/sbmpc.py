@@ -10,7 +10,7 @@ and goes out in the result; parameters are never written to.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numpy.typing import NDArray
@@ -27,10 +27,14 @@ Array = NDArray[np.float64]
 
 @dataclass(frozen=True, slots=True)
 class PlannerMemory:
-    """What the planner carries from one plan to the next: the offsets it chose last."""
+    """What the planner carries from one plan to the next: the offsets it chose last and the situations."""
 
     course_offset_rad: float = 0.0
     speed_factor: float = 1.0
+    situations: tuple[tuple[str, int], ...] = ()
+    """(target id, situation code) of every relevant target: a situation, once classified, holds until
+    the target is passed and clear (Rule 13(d) for overtaking; it also keeps give-way and stand-on roles
+    from flickering when the range briefly opens during a maneuver)."""
 
     @property
     def is_nominal(self) -> bool:
@@ -120,13 +124,22 @@ def _choose(total: Array, offsets: Array, factors: Array) -> int:
     return int(order[0])
 
 
-def _encounter(observation: Observation, params: SbmpcParams) -> tuple[Encounter, NDArray[np.bool_]]:
+def _encounter(observation: Observation, params: SbmpcParams,
+               memory: PlannerMemory | None = None) -> tuple[Encounter, NDArray[np.bool_]]:
     own, tg = observation.own, observation.targets
     encounter = classify(own.north_m, own.east_m, own.course_rad, own.speed_mps, tg.north_m, tg.east_m,
                          tg.course_rad, tg.speed_mps, params)
     safe = params.d_safe_m + 0.5 * (own.model.length_m + tg.length_m)
     passed = (encounter.tcpa_s <= 0.0) & (encounter.range_m > safe)
-    return encounter, readonly((encounter.range_m < params.d_init_m) & ~passed, bool)
+    relevant = readonly((encounter.range_m < params.d_init_m) & ~passed, bool)
+    held = dict(memory.situations) if memory is not None else {}
+    if held:
+        codes = encounter.situation.tolist()
+        situation = np.array([held.get(tid, 0) or code if relevant[i] else code
+                              for i, (tid, code) in enumerate(zip(tg.ids, codes, strict=True))], dtype=np.int64)
+        situation.setflags(write=False)
+        encounter = replace(encounter, situation=situation)
+    return encounter, relevant
 
 
 def is_active(observation: Observation, params: SbmpcParams) -> bool:
@@ -140,7 +153,7 @@ def is_active(observation: Observation, params: SbmpcParams) -> bool:
 def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -> PlanResult:
     """Evaluate every candidate behaviour and choose the cheapest (see module docstring)."""
     own, tg = observation.own, observation.targets
-    encounter, relevant = _encounter(observation, params)
+    encounter, relevant = _encounter(observation, params, memory)
     active = bool(relevant.any())
     memory_in = memory if active else NOMINAL_MEMORY
     safe = readonly(params.d_safe_m + 0.5 * (own.model.length_m + tg.length_m))
@@ -171,7 +184,9 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     total.setflags(write=False)
     chosen = _choose(total, offsets, factors)
     nominal = int(np.flatnonzero((offsets == 0.0) & (factors == 1.0))[0])
-    memory_out = PlannerMemory(float(offsets[chosen]), float(factors[chosen]))
+    held = tuple((tid, int(code)) for tid, code, rel in zip(tg.ids, encounter.situation, relevant, strict=True)
+                 if rel and code)
+    memory_out = PlannerMemory(float(offsets[chosen]), float(factors[chosen]), held)
     return PlanResult(
         observation=observation, params=params, active=active, relevant=relevant,
         course_ref_rad=float(los_course(own.route, own.north_m, own.east_m, leg)),
