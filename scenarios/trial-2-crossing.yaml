@@ -4,9 +4,9 @@ title: Single-vessel crossing from starboard on a ferry route (own ship gives wa
 description: >
   Trial 2 of the paper's user study. The own ship (Telemetron) follows a straight ferry leg northwards
   at 8 m/s; a target of the same type crosses from starboard on course 270 at 8 m/s, so that both would
-  reach the crossing point 2400 m up the route at the same time (t = 300 s). The target is on the own
+  reach the crossing point 1840 m up the route at the same time (t = 230 s). The target is on the own
   ship's starboard side, so the own ship is the give-way vessel (COLREG rule 15).
-duration_s: 450
+duration_s: 380
 time_step_s: 0.5
 own_ship:
   model: telemetron
@@ -18,7 +18,7 @@ own_ship:
     speed_mps: 8.0
 targets:
   - id: TS1
-    position_m: [2400.0, 2400.0]
+    position_m: [1840.0, 1840.0]
     course_deg: 270.0
     speed_mps: 8.0
     length_m: 8.45

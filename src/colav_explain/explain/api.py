@@ -99,7 +99,7 @@ def _contrast_fields(c: Contrast) -> dict[str, Any]:
                    "significant": t.significant, "measure": t.measure} for t in c.terms],
         "feasible": f.feasible,
         "feasibility": {"collisions": [{"target": t, "cpa_m": d} for t, d in f.collisions],
-                        "unsafe": [{"target": t, "cpa_m": d} for t, d in f.unsafe],
+                        "unsafe": [{"target": t, "cpa_m": d, "safe_distance_m": s} for t, d, s in f.unsafe],
                         "violations": [{"target": t, "rule": r, "situation": s, "violation": v}
                                        for t, r, s, v in f.violations]},
     }
@@ -125,9 +125,11 @@ def _headline(point: DecisionPoint, plan: PlanResult, fact: int, limit_s: float)
     if not point.triggered:
         return (f"No avoidance maneuver within the next {voc.seconds(limit_s)}: the CAS follows the autopilot "
                 f"(explained at {when}).")
-    k = fact
-    fact_words = voc.maneuver_order(deg(float(plan.course_offsets_rad[k])), float(plan.speed_factors[k]),
-                                    plan.speed_ref_mps)
+    offset_deg, factor = deg(float(plan.course_offsets_rad[fact])), float(plan.speed_factors[fact])
+    kept = (abs(plan.memory_in.course_offset_rad - plan.course_offsets_rad[fact]) < 1e-9
+            and plan.memory_in.speed_factor == factor)
+    fact_words = (f"keep its {voc.maneuver(offset_deg, factor, plan.speed_ref_mps)} offset from the autopilot"
+                  if kept else voc.maneuver_order(offset_deg, factor, plan.speed_ref_mps))
     course = course_deg_0_360(plan.course_ref_rad + float(plan.course_offsets_rad[fact]))
     speed = plan.speed_ref_mps * float(plan.speed_factors[fact])
     lead = point.lead_time_s
@@ -141,8 +143,9 @@ def _render(point: DecisionPoint, plan: PlanResult, fact: int, foils: list[dict[
     for i, tid in enumerate(plan.observation.targets.ids):
         s = plan.encounter
         code = int(s.situation[i])
-        rule = f", Rule {enc.RULES[code]} ({enc.ROLES[code]})" if enc.RULES[code] else ""
-        lines.append(f"  {tid}: {enc.SITUATIONS[code]}{rule}; range {voc.distance(float(s.range_m[i]))}, bearing "
+        rule = f", Rule {enc.RULES[code]}, {voc.ROLE_LABELS[enc.ROLES[code]]}" if enc.RULES[code] else ""
+        label = voc.SITUATION_LABELS[enc.SITUATIONS[code]]
+        lines.append(f"  {tid}: {label}{rule}; range {voc.distance(float(s.range_m[i]))}, bearing "
                      f"{course_deg_0_360(float(s.bearing_rad[i])):03.0f}°, CPA {voc.distance(float(s.cpa_m[i]))} "
                      f"in {voc.seconds(float(s.tcpa_s[i]))} if nothing changes")
     lines.append(f"  Proposed: {_words(plan, fact)} (total cost {float(plan.total_cost[fact]):.3g})")

@@ -45,8 +45,8 @@ class Feasibility:
 
     collisions: tuple[tuple[str, float], ...]
     """(target id, predicted CPA m) for targets the foil would hit (hull circles overlap)."""
-    unsafe: tuple[tuple[str, float], ...]
-    """(target id, predicted CPA m) for targets the foil passes inside the safety distance d_safe,i."""
+    unsafe: tuple[tuple[str, float, float], ...]
+    """(target id, predicted CPA m, d_safe,i m) for targets the foil passes inside the safety distance."""
     violations: tuple[tuple[str, int, str, str], ...]
     """(target id, rule, situation, violation) for each COLREG rule the foil breaks."""
 
@@ -171,7 +171,7 @@ def _feasibility(plan: PlanResult, j: int) -> Feasibility:
         if cpa < 0.5 * (own_len + lengths[i]):
             collisions.append((tid, cpa))
         elif cpa < plan.safe_distance_m[i]:
-            unsafe.append((tid, cpa))
+            unsafe.append((tid, cpa, float(plan.safe_distance_m[i])))
         if m.violation[j, i]:
             sit = int(plan.encounter.situation[i])
             violations.append((tid, enc.RULES[sit], enc.SITUATIONS[sit], costs.VIOLATIONS[int(m.violation[j, i])]))

@@ -18,8 +18,8 @@ def reason(term: TermContrast, foil_words: str) -> str:
         return (f"keeps the CPA to {m['target']} at {voc.distance(m['fact_m'])} instead of "
                 f"{voc.distance(m['foil_m'])}")
     if term.name == "colregs":
-        what = f"Rule {m['rule']}, {m['situation']} with {m['target']}"
-        return f"complies with {what}, which {foil_words} would break ({m['foil']})"
+        duty = voc.RULE_DUTIES.get(m["rule"], "")
+        return f"complies with Rule {m['rule']} ({duty}) towards {m['target']}"
     if term.name == "transition":
         return f"avoids a maneuver transition with {m['target']} ({m['foil']})"
     if term.name == "speed_deviation":
@@ -62,8 +62,12 @@ def feasibility_sentence(c: Contrast, foil_words: str) -> str:
     """'Holding course would collide with TS1 (CPA 12 m).' — said first, when it applies."""
     f = c.feasibility
     parts = [f"collide with {t} (CPA {voc.distance(d)})" for t, d in f.collisions]
-    parts += [f"pass {t} at only {voc.distance(d)}, inside the safety distance" for t, d in f.unsafe]
-    parts += [f"break Rule {r} ({v} with {t} in a {s} situation)" for t, r, s, v in f.violations]
+    parts += [f"pass {t} at only {voc.distance(d)} (inside the {voc.distance(safe)} safety distance)"
+              for t, d, safe in f.unsafe]
+    grouped: dict[tuple[int, str, str], list[str]] = {}
+    for t, r, s, v in f.violations:
+        grouped.setdefault((r, v, s), []).append(t)
+    parts += [f"break Rule {r} by {v} with {' and '.join(ts)} ({s})" for (r, v, s), ts in grouped.items()]
     return f"{_cap(foil_words)} would {' and '.join(parts)}. " if parts else ""
 
 

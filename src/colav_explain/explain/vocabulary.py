@@ -12,10 +12,28 @@ TERM_LABELS = {
 """What each cost term is called in text."""
 
 
+SITUATION_LABELS = {
+    "none": "no COLREG situation", "head-on": "head-on", "overtaking": "own ship overtaking",
+    "overtaken": "being overtaken", "crossing-give-way": "crossing from starboard",
+    "crossing-stand-on": "crossing from port",
+}
+"""How each situation id is said in text."""
+ROLE_LABELS = {"give-way": "own ship gives way", "stand-on": "own ship stands on", "none": ""}
+"""How each role is said in text."""
+
+RULE_DUTIES = {
+    13: "the overtaking vessel keeps out of the way",
+    14: "in a head-on situation each alters course to starboard",
+    15: "the give-way vessel keeps out of the way and avoids crossing ahead",
+    17: "the stand-on vessel does not alter course to port for a vessel on her port side",
+}
+"""The duty each COLREG rule puts on the own ship, in a navigator's words."""
+
+
 def distance(m: float) -> str:
     """A distance as a navigator reads it at this scale: metres, rounded to 5 m above 100 m."""
     if m >= 1852.0:
-        return f"{m / 1852.0:.1f} NM"
+        return f"{m / 1852.0:.2f} NM"
     return f"{round(m / 5.0) * 5:.0f} m" if m >= 100.0 else f"{m:.0f} m"
 
 

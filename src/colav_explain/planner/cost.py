@@ -37,7 +37,7 @@ COST_NAMES = ("collision", "colregs", "transition", "speed_deviation", "course_d
 """The seven cost components, in the order they are summed."""
 
 NO_VIOLATION, VIOLATION_STARBOARD_PASSING, VIOLATION_PORT_TURN, VIOLATION_CROSSING_AHEAD = range(4)
-VIOLATIONS = ("none", "starboard-to-starboard passing", "turn to port", "crossing ahead")
+VIOLATIONS = ("none", "a starboard-to-starboard passing", "a turn to port", "crossing ahead")
 """Why a candidate violates a target's rule; index = violation code."""
 NO_TRANSITION, TRANSITION_SIDE_SWITCH, TRANSITION_PORT_MOVE, TRANSITION_PORT_TO_STARBOARD = range(4)
 TRANSITIONS = ("none", "switching sides while overtaking", "port move in a starboard crossing",
