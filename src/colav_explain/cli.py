@@ -84,31 +84,28 @@ def _explain_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("--json", metavar="OUT", help="write the explanation document to OUT ('-' for stdout)")
 
 
+def _emit(text: str, doc: dict[str, object], json_out: str | None) -> int:
+    """Write the JSON document if asked, and print the text unless the JSON goes to standard output."""
+    if json_out:
+        from colav_explain.present.serialize import dumps
+
+        _write(dumps(doc), json_out)
+    if json_out != "-":
+        print(text)
+    return 0
+
+
 def _cmd_explain(args: argparse.Namespace) -> int:
     from colav_explain.explain.api import explain_command
 
-    text, doc = explain_command(args.scenario, at_time_s=args.at, alternative=args.alternative,
-                                foil=args.foil, horizon_s=args.limit)
-    if args.json:
-        from colav_explain.present.serialize import dumps
-
-        _write(dumps(doc), args.json)
-    if args.json != "-":
-        print(text)
-    return 0
+    return _emit(*explain_command(args.scenario, at_time_s=args.at, alternative=args.alternative, foil=args.foil,
+                                  horizon_s=args.limit), args.json)
 
 
 def _cmd_ask(args: argparse.Namespace) -> int:
     from colav_explain.explain.api import ask_command
 
-    text, doc = ask_command(args.scenario, args.question, at_time_s=args.at)
-    if args.json:
-        from colav_explain.present.serialize import dumps
-
-        _write(dumps(doc), args.json)
-    if args.json != "-":
-        print(text)
-    return 0
+    return _emit(*ask_command(args.scenario, args.question, at_time_s=args.at), args.json)
 
 
 def _cmd_serve(args: argparse.Namespace) -> int:

@@ -60,14 +60,17 @@ def turn(course_offset_deg: float) -> str:
     return f"{'starboard' if course_offset_deg > 0 else 'port'} {angle(course_offset_deg)}"
 
 
+def _speed_phrase(speed_factor: float, speed_ref_mps: float, gerund: bool = False) -> str:
+    if speed_factor >= 1.0:
+        return ""
+    if speed_factor <= 0.0:
+        return " and stopping" if gerund else " and stop"
+    return f" and {'slowing' if gerund else 'slow'} to {speed(speed_factor * speed_ref_mps)}"
+
+
 def maneuver(course_offset_deg: float, speed_factor: float, speed_ref_mps: float) -> str:
     """A whole behaviour: 'starboard 30°', 'hold course and slow to 7.8 kn', 'port 15° and stop'."""
-    t = turn(course_offset_deg)
-    if speed_factor >= 1.0:
-        return t
-    if speed_factor <= 0.0:
-        return f"{t} and stop"
-    return f"{t} and slow to {speed(speed_factor * speed_ref_mps)}"
+    return turn(course_offset_deg) + _speed_phrase(speed_factor, speed_ref_mps)
 
 
 def maneuver_order(course_offset_deg: float, speed_factor: float, speed_ref_mps: float) -> str:
@@ -75,18 +78,10 @@ def maneuver_order(course_offset_deg: float, speed_factor: float, speed_ref_mps:
     rounded = round(course_offset_deg)
     t = ("hold course" if rounded == 0 else
          f"alter course {angle(course_offset_deg)} to {'starboard' if rounded > 0 else 'port'}")
-    if speed_factor >= 1.0:
-        return t
-    if speed_factor <= 0.0:
-        return f"{t} and stop"
-    return f"{t} and slow to {speed(speed_factor * speed_ref_mps)}"
+    return t + _speed_phrase(speed_factor, speed_ref_mps)
 
 
 def maneuver_gerund(course_offset_deg: float, speed_factor: float, speed_ref_mps: float) -> str:
     """The behaviour as an alternative: 'holding course', 'turning port 15°', 'turning starboard 30° and stopping'."""
     t = "holding course" if round(course_offset_deg) == 0 else f"turning {turn(course_offset_deg)}"
-    if speed_factor >= 1.0:
-        return t
-    if speed_factor <= 0.0:
-        return f"{t} and stopping"
-    return f"{t} and slowing to {speed(speed_factor * speed_ref_mps)}"
+    return t + _speed_phrase(speed_factor, speed_ref_mps, gerund=True)
