@@ -17,13 +17,18 @@ from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.sbmpc import NOMINAL_MEMORY, PlannerMemory, PlanResult, is_active, plan
 from colav_explain.scenario.model import Scenario
 from colav_explain.sim.state import readonly
+from colav_explain.sim.vessel_models import get_model
 from colav_explain.sim.world import World, initial_world, observe, step
 
 Array = NDArray[np.float64]
 
 
 def build_params(scenario: Scenario) -> SbmpcParams:
-    """Default planner parameters with the scenario's ``planner`` overrides, checked against the scenario."""
+    """Default planner parameters with the scenario's ``planner`` overrides, checked against the scenario.
+
+    Also checks what only the simulation knows (the vessel model id), so that a scenario this accepts runs.
+    """
+    get_model(scenario.own_ship.model, scenario.source)
     params = SbmpcParams().replace(scenario.planner, scenario.source)
     ratio = params.period_s / scenario.time_step_s
     if abs(ratio - round(ratio)) > 1e-9:

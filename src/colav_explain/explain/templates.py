@@ -5,6 +5,7 @@ from __future__ import annotations
 from colav_explain.explain import vocabulary as voc
 from colav_explain.explain.characteristics import LABELS
 from colav_explain.explain.contrast import Contrast, TermContrast
+from colav_explain.planner.cost import VIOLATION_COLLISION, VIOLATIONS
 
 
 def _cap(text: str) -> str:
@@ -64,9 +65,11 @@ def feasibility_sentence(c: Contrast, foil_words: str) -> str:
     parts = [f"collide with {t} (CPA {voc.distance(d)})" for t, d in f.collisions]
     parts += [f"pass {t} at only {voc.distance(d)} (inside the {voc.distance(safe)} safety distance)"
               for t, d, safe in f.unsafe]
+    colliding = {t for t, _ in f.collisions}
     grouped: dict[tuple[int, str, str], list[str]] = {}
     for t, r, s, v in f.violations:
-        grouped.setdefault((r, v, s), []).append(t)
+        if not (t in colliding and v == VIOLATIONS[VIOLATION_COLLISION]):  # already said: "would collide"
+            grouped.setdefault((r, v, voc.SITUATION_LABELS[s]), []).append(t)
     parts += [f"break Rule {r} by {v} with {' and '.join(ts)} ({s})" for (r, v, s), ts in grouped.items()]
     return f"{_cap(foil_words)} would {' and '.join(parts)}. " if parts else ""
 

@@ -36,8 +36,9 @@ COST_NAMES = ("collision", "colregs", "transition", "speed_deviation", "course_d
               "course_change")
 """The seven cost components, in the order they are summed."""
 
-NO_VIOLATION, VIOLATION_STARBOARD_PASSING, VIOLATION_PORT_TURN, VIOLATION_CROSSING_AHEAD = range(4)
-VIOLATIONS = ("none", "a starboard-to-starboard passing", "a turn to port", "crossing ahead")
+NO_VIOLATION, VIOLATION_STARBOARD_PASSING, VIOLATION_PORT_TURN, VIOLATION_CROSSING_AHEAD, VIOLATION_COLLISION = range(5)
+VIOLATIONS = ("none", "a starboard-to-starboard passing", "a turn to port", "crossing ahead",
+              "standing on into a collision")
 """Why a candidate violates a target's rule; index = violation code."""
 NO_TRANSITION, TRANSITION_SIDE_SWITCH, TRANSITION_PORT_MOVE, TRANSITION_PORT_TO_STARBOARD = range(4)
 TRANSITIONS = ("none", "switching sides while overtaking", "port move in a starboard crossing",
@@ -74,10 +75,14 @@ def _readonly(*arrays: NDArray) -> tuple[NDArray, ...]:
 
 
 def measure(pred: OwnPrediction, targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array,
-            targets_ve_mps: Array, targets_course_rad: Array, safe_distance_m: Array, relevant: NDArray[np.bool_],
+            targets_ve_mps: Array, targets_course_rad: Array, safe_distance_m: Array, contact_m: Array,
+            relevant: NDArray[np.bool_],
             encounter: enc.Encounter, own_course_rad: float, course_offsets_rad: Array,
             params: SbmpcParams) -> Measures:
-    """Evaluate CPA, passing geometry, hazard, violations and transitions for every candidate × target."""
+    """Evaluate CPA, passing geometry, hazard, violations and transitions for every candidate × target.
+
+    ``contact_m`` is the CPA below which the hulls touch ((L_own + L_i) / 2).
+    """
     tn, te = targets_north_m, targets_east_m                                    # (i, j)
     dn = tn[None, :, :] - pred.north_m[:, None, :]                              # (k, i, j)
     de = te[None, :, :] - pred.east_m[:, None, :]
@@ -121,6 +126,9 @@ def measure(pred: OwnPrediction, targets_north_m: Array, targets_east_m: Array, 
     violation = np.where(give_way & port_turn, VIOLATION_PORT_TURN, violation)
     violation = np.where(give_way & crosses_ahead, VIOLATION_CROSSING_AHEAD, violation)
     violation = np.where((sit == enc.CROSSING_STAND_ON) & port_turn, VIOLATION_PORT_TURN, violation)
+    # on a collision course the passing side and "ahead" are undefined: not keeping clear is the violation
+    colliding = cpa < contact_m[None, :]
+    violation = np.where((head_on | give_way) & colliding, VIOLATION_COLLISION, violation)
     violation = np.where(close, violation, NO_VIOLATION)
     band = params.side_deadband_rad
     rel0, asp0 = encounter.relative_bearing_rad, encounter.aspect_rad
@@ -135,7 +143,7 @@ def measure(pred: OwnPrediction, targets_north_m: Array, targets_east_m: Array, 
                           TRANSITION_SIDE_SWITCH, transition)
     transition = np.where(give_way & start_starboard & (side > 0) & port_turn, TRANSITION_PORT_MOVE, transition)
     transition = np.where(head_on & ~start_starboard & sided & (side > 0), TRANSITION_PORT_TO_STARBOARD, transition)
-    transition = np.where(close, transition, NO_TRANSITION)
+    transition = np.where(close & ~colliding, transition, NO_TRANSITION)
     return Measures(*_readonly(cpa, tcpa, side, crosses_ahead, violation, transition, hazard, hazard_time))
 
 

@@ -98,6 +98,9 @@ class SbmpcParams:
             problems.append(("course_offsets_rad", "expected distinct offsets and distinct speed factors"))
         if not problems and self.sample_step_s > self.prediction_step_s + 1e-12:
             problems.append(("sample_step_s", "expected sample_step_s <= prediction_step_s"))
+        ratio = self.horizon_s / self.sample_step_s if not problems else 0.0
+        if abs(ratio - round(ratio)) > 1e-9:
+            problems.append(("sample_step_s", f"expected a sample step that divides horizon_s ({self.horizon_s:g} s)"))
         if problems:
             raise ScenarioError([Problem("<params>", f"planner.{n}", m) for n, m in problems])
 

@@ -39,11 +39,16 @@ class OwnPrediction:
     """When each candidate's offset is released and the track returns to the route (inf: never)."""
 
 
+def node_count(step_s: float, sample_s: float, n_samples: int) -> int:
+    """Integration steps needed to cover ``n_samples`` cost samples."""
+    return math.ceil(n_samples * sample_s / step_s - 1e-9)
+
+
 @lru_cache(maxsize=16)
 def _hermite_basis(step_s: float, sample_s: float, n_samples: int) -> tuple[NDArray[np.int64], Array, Array,
                                                                                 Array, Array, Array]:
     t = np.arange(n_samples + 1) * sample_s
-    idx = np.minimum((t / step_s).astype(np.int64), max(math.ceil(n_samples * sample_s / step_s) - 1, 0))
+    idx = np.minimum((t / step_s).astype(np.int64), max(node_count(step_s, sample_s, n_samples) - 1, 0))
     s = t / step_s - idx
     s2, s3 = s * s, s * s * s
     basis = (idx, 2 * s3 - 3 * s2 + 1, (s3 - 2 * s2 + s) * step_s, -2 * s3 + 3 * s2, (s3 - s2) * step_s, s)
@@ -59,7 +64,7 @@ def predict_own(north_m: float, east_m: float, course_rad: float, speed_mps: flo
     """Roll out every candidate over the horizon (see module docstring). Targets: only the relevant ones."""
     n_cand = course_offsets_rad.shape[0]
     h = params.prediction_step_s
-    n_nodes = math.ceil(params.horizon_s / h - 1e-9)
+    n_nodes = node_count(h, params.sample_step_s, params.n_samples)
     north = np.full(n_cand, float(north_m))
     east = np.full(n_cand, float(east_m))
     course = np.full(n_cand, float(course_rad))

@@ -156,7 +156,8 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     encounter, relevant = _encounter(observation, params, memory)
     active = bool(relevant.any())
     memory_in = memory if active else NOMINAL_MEMORY
-    safe = readonly(params.d_safe_m + 0.5 * (own.model.length_m + tg.length_m))
+    contact = readonly(0.5 * (own.model.length_m + tg.length_m))
+    safe = readonly(params.d_safe_m + contact)
     vn, ve = tg.velocity()
     offsets, factors = candidate_grid(params)
     leg = int(update_leg(own.route, own.north_m, own.east_m, own.leg_index))
@@ -166,7 +167,7 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     tn, te = predict_targets(tg.north_m, tg.east_m, vn, ve, pred.time_s)
     tn.setflags(write=False)
     te.setflags(write=False)
-    m = costs.measure(pred, tn, te, vn, ve, tg.course_rad, safe, relevant, encounter, own.course_rad, offsets,
+    m = costs.measure(pred, tn, te, vn, ve, tg.course_rad, safe, contact, relevant, encounter, own.course_rad, offsets,
                       params)
     terms = {
         "collision": costs.collision_cost(m),
