@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from colav_explain.planner.params import SbmpcParams
-from colav_explain.sim.guidance import RouteGeometry, los_course, update_leg
+from colav_explain.sim.guidance import RouteGeometry, guide
 from colav_explain.sim.vessel_models import VesselModel, rk4_step
 
 Array = NDArray[np.float64]
@@ -93,8 +93,8 @@ def predict_own(north_m: float, east_m: float, course_rad: float, speed_mps: flo
                 held &= ~passed
                 return_time[passed] = t
                 offset[passed], factor[passed] = 0.0, 1.0
-        legs = update_leg(route, north, east, legs)
-        course_cmd = los_course(route, north, east, legs) + offset
+        course_ref, legs = guide(route, north, east, legs)
+        course_cmd = course_ref + offset
         north, east, course, speed = rk4_step(north, east, course, speed, course_cmd, route.speed_mps * factor,
                                               model, h)
     idx, h00, h10, h01, h11, frac = _hermite_basis(h, params.sample_step_s, params.n_samples)

@@ -19,7 +19,7 @@ from colav_explain.planner import cost as costs
 from colav_explain.planner.encounter import Encounter, classify
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.prediction import OwnPrediction, predict_own, predict_targets
-from colav_explain.sim.guidance import los_course, update_leg
+from colav_explain.sim.guidance import guide
 from colav_explain.sim.state import Observation, readonly
 
 Array = NDArray[np.float64]
@@ -160,7 +160,8 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     safe = readonly(params.d_safe_m + contact)
     vn, ve = tg.velocity()
     offsets, factors = candidate_grid(params)
-    leg = int(update_leg(own.route, own.north_m, own.east_m, own.leg_index))
+    course_ref, leg_array = guide(own.route, own.north_m, own.east_m, own.leg_index)
+    leg = int(leg_array)
     pred = predict_own(own.north_m, own.east_m, own.course_rad, own.speed_mps, leg, own.route, own.model,
                        offsets, factors, tg.north_m[relevant], tg.east_m[relevant], vn[relevant], ve[relevant],
                        safe[relevant], params)
@@ -190,7 +191,7 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     memory_out = PlannerMemory(float(offsets[chosen]), float(factors[chosen]), held)
     return PlanResult(
         observation=observation, params=params, active=active, relevant=relevant,
-        course_ref_rad=float(los_course(own.route, own.north_m, own.east_m, leg)),
+        course_ref_rad=float(course_ref),
         speed_ref_mps=own.route.speed_mps, course_offsets_rad=offsets, speed_factors=factors, costs=terms,
         total_cost=total, chosen_index=chosen, nominal_index=nominal, encounter=encounter, safe_distance_m=safe,
         measures=m, prediction=pred, targets_north_m=tn, targets_east_m=te, memory_in=memory_in,

@@ -56,17 +56,22 @@ def leg_coordinates(route: RouteGeometry, north_m: Array | float, east_m: Array 
     return dn * ca + de * sa, -dn * sa + de * ca
 
 
+def guide(route: RouteGeometry, north_m: Array | float, east_m: Array | float,
+          leg: NDArray[np.int64] | int) -> tuple[Array, NDArray[np.int64]]:
+    """LOS course reference (rad) and the active leg after waypoint switching, in one pass."""
+    leg = np.asarray(leg, dtype=np.int64)
+    while True:
+        along, cross = leg_coordinates(route, north_m, east_m, leg)
+        switch = (along >= route.length_m[leg] - route.acceptance_radius_m) & (leg < route.n_legs - 1)
+        if not np.any(switch):
+            return route.angle_rad[leg] - np.arctan(cross / route.lookahead_m), leg
+        leg = leg + switch
+
+
 def update_leg(route: RouteGeometry, north_m: Array | float, east_m: Array | float,
                leg: NDArray[np.int64] | int) -> NDArray[np.int64]:
     """Active leg index after waypoint switching (may advance several legs at once)."""
-    leg = np.array(leg, dtype=np.int64, copy=True)
-    for _ in range(route.n_legs):
-        along, _ = leg_coordinates(route, north_m, east_m, leg)
-        switch = (along >= route.length_m[leg] - route.acceptance_radius_m) & (leg < route.n_legs - 1)
-        if not np.any(switch):
-            break
-        leg = leg + switch
-    return leg
+    return guide(route, north_m, east_m, leg)[1]
 
 
 def los_course(route: RouteGeometry, north_m: Array | float, east_m: Array | float,

@@ -10,7 +10,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from colav_explain.scenario.model import Scenario
-from colav_explain.sim.guidance import RouteGeometry, los_course, update_leg
+from colav_explain.sim.guidance import RouteGeometry, guide, update_leg
 from colav_explain.sim.state import Observation, OwnShipState, TargetStates
 from colav_explain.sim.vessel_models import get_model, rk4_step
 
@@ -49,8 +49,8 @@ def observe(world: World) -> Observation:
 def autopilot_references(world: World) -> tuple[float, float, int]:
     """LOS course reference (rad), speed reference (m/s) and active leg at the world's time."""
     own = world.own
-    leg = int(update_leg(own.route, own.north_m, own.east_m, own.leg_index))
-    return float(los_course(own.route, own.north_m, own.east_m, leg)), own.route.speed_mps, leg
+    course_ref, leg = guide(own.route, own.north_m, own.east_m, own.leg_index)
+    return float(course_ref), own.route.speed_mps, int(leg)
 
 
 def step(world: World, course_offset_rad: float, speed_factor: float, dt_s: float) -> World:
