@@ -159,7 +159,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("scenario")
     p.add_argument("--out", required=True, help="output .png (snapshot) or .gif (animation)")
     p.add_argument("--at", type=float, default=None, metavar="SECONDS",
-                   help="snapshot time (default: the first decision point)")
+                   help="PNG: snapshot time (default: the first decision point); GIF: start time (default 0)")
     p.add_argument("--palette", default="dusk", choices=["day", "dusk", "night"])
     p.set_defaults(func=_cmd_render)
     p = sub.add_parser("bench", help="time the planner and a whole trial run")

@@ -1,0 +1,1 @@
+"""present/web layer of colav_explain (see docs/architecture.md)."""

@@ -1,0 +1,239 @@
+"""The supervisor interface's server: a FastAPI JSON API plus the static page that uses only that API.
+
+``create_app`` builds the app (tests pass temporary paths); ``serve`` binds a loopback port, prints
+the address and runs uvicorn.
+"""
+
+from __future__ import annotations
+
+import gzip
+import json
+import socket
+import sys
+import threading
+from pathlib import Path
+from typing import Annotated, Any
+
+import numpy as np
+import uvicorn
+from fastapi import FastAPI, Query, Request
+from fastapi import Path as PathParam
+from fastapi.exceptions import RequestValidationError
+from fastapi.responses import FileResponse, Response
+from fastapi.staticfiles import StaticFiles
+from starlette.middleware.gzip import GZipMiddleware
+
+from colav_explain.errors import InputError, Problem, ScenarioError
+from colav_explain.explain.api import ask_run, explain_run
+from colav_explain.explain.characteristics import CHARACTERISTICS, LABELS
+from colav_explain.present.web import study
+from colav_explain.present.web.middleware import BodyLimitMiddleware, CrashGuardMiddleware, problem_dicts
+from colav_explain.present.web.models import (
+    AskRequest,
+    DecisionRequest,
+    ExplainRequest,
+    QuestionnaireRequest,
+    ScenarioUpload,
+    SessionRequest,
+    TrialRequest,
+)
+from colav_explain.present.web.palettes import STATIC_DIR, palettes
+from colav_explain.present.web.runs import SCENARIO_ID, CachedRun, RunCache, validate_text
+from colav_explain.present.web.store import ConflictError, NotFoundError, Store, default_db_path
+from colav_explain.scenario.library import library_dir
+
+DEFAULT_SCENARIO = "trial-1-head-on"
+"""The scenario the page opens on."""
+MAX_BODY_BYTES = 1_000_000
+"""Largest request body accepted (413 beyond)."""
+LOOPBACK = {"127.0.0.1", "localhost", "::1"}
+"""Hosts that are not reachable from other machines."""
+
+ScenarioPath = Annotated[str, PathParam(pattern=SCENARIO_ID)]
+SessionPath = Annotated[str, PathParam(pattern=r"^[0-9a-f]{32}$")]
+
+
+def _json_default(value: Any) -> Any:
+    """Numpy scalars that reach a document become plain numbers and booleans."""
+    if isinstance(value, np.generic):
+        return value.item()
+    raise TypeError(f"{type(value).__name__} is not JSON serialisable")
+
+
+def _json(document: Any, status_code: int = 200) -> Response:
+    body = json.dumps(document, separators=(",", ":"), allow_nan=False, default=_json_default)
+    return Response(body, status_code=status_code, media_type="application/json")
+
+
+def _problems_response(status_code: int, problems: list[Problem] | tuple[Problem, ...], detail: str) -> Response:
+    return _json({"detail": detail, "problems": problem_dicts(problems)}, status_code)
+
+
+def _status_of(exc: InputError) -> int:
+    if isinstance(exc, NotFoundError):
+        return 404
+    if isinstance(exc, ConflictError):
+        return 409
+    return 422
+
+
+def _key_path(loc: tuple[Any, ...]) -> str:
+    parts = [p for p in loc if p not in ("body", "path", "query")]
+    return "".join(f"[{p}]" if isinstance(p, int) else (f".{p}" if i else str(p)) for i, p in enumerate(parts))
+
+
+def _install_error_handlers(app: FastAPI) -> None:
+    async def on_input_error(_: Request, exc: Exception) -> Response:
+        assert isinstance(exc, InputError)
+        return _problems_response(_status_of(exc), exc.problems, str(exc))
+
+    async def on_validation_error(_: Request, exc: Exception) -> Response:
+        assert isinstance(exc, RequestValidationError)
+        problems = [Problem("<request>", _key_path(tuple(e["loc"])), e["msg"]) for e in exc.errors()]
+        return _problems_response(422, problems, "invalid request")
+
+    app.add_exception_handler(InputError, on_input_error)
+    app.add_exception_handler(RequestValidationError, on_validation_error)
+
+
+def _run_response(cached: CachedRun, request: Request, status_code: int = 200) -> Response:
+    """The run document, sent gzipped as stored when the client accepts it."""
+    if "gzip" in request.headers.get("accept-encoding", ""):
+        return Response(cached.document_gzip, status_code=status_code, media_type="application/json",
+                        headers={"Content-Encoding": "gzip", "Vary": "Accept-Encoding"})
+    return Response(gzip.decompress(cached.document_gzip), status_code=status_code, media_type="application/json")
+
+
+def _config(default_scenario: str) -> dict[str, Any]:
+    return {"default_scenario": default_scenario, "characteristics": [
+        {"id": c, "label": LABELS[c]} for c in CHARACTERISTICS], "palettes": palettes(),
+        "study": {"trials": list(study.DEFAULT_TRIALS), **study.questionnaire()},
+        "max_body_bytes": MAX_BODY_BYTES}
+
+
+def create_app(db_path: str | Path | None = None, scenario_dir: str | Path | None = None,
+               default_scenario: str = DEFAULT_SCENARIO, max_runs: int = 6) -> FastAPI:
+    """The app: the page at ``/``, its files at ``/static``, the JSON API under ``/api``."""
+    store = Store(db_path if db_path is not None else default_db_path())
+    runs = RunCache(Path(scenario_dir) if scenario_dir is not None else library_dir(), store, max_runs=max_runs)
+    if default_scenario not in runs.library_ids():
+        raise ScenarioError(Problem(default_scenario, "", f"no library scenario with this id in {runs.scenario_dir}"))
+    app = FastAPI(title="colav-explain supervisor interface", version="1", docs_url=None, redoc_url=None,
+                  description="JSON API of the contrastive-explanation supervisor interface (docs/interface.md).")
+    app.state.store, app.state.runs = store, runs
+    app.add_middleware(GZipMiddleware, minimum_size=1000)
+    app.add_middleware(BodyLimitMiddleware, max_bytes=MAX_BODY_BYTES)
+    app.add_middleware(CrashGuardMiddleware)
+    _install_error_handlers(app)
+    app.mount("/static", StaticFiles(directory=STATIC_DIR), name="static")
+
+    @app.get("/", include_in_schema=False)
+    def index() -> FileResponse:
+        return FileResponse(STATIC_DIR / "index.html", headers={"Cache-Control": "no-cache"})
+
+    @app.get("/api/config", summary="Defaults, characteristics, palettes and the study questionnaire")
+    def config() -> Response:
+        return _json(_config(default_scenario))
+
+    @app.get("/api/scenarios", summary="Library and uploaded scenarios")
+    def scenarios() -> Response:
+        return _json({"scenarios": runs.listing()})
+
+    @app.get("/api/scenarios/{scenario_id}", summary="The run document of a scenario (computed once, gzipped)",
+             responses={200: {"content": {"application/json": {}}, "description": "docs/run-format.md"}})
+    def scenario_run(scenario_id: ScenarioPath, request: Request) -> Response:
+        return _run_response(runs.get(scenario_id), request)
+
+    @app.post("/api/scenarios/validate", summary="Check scenario text as `colav-explain validate` does")
+    def validate(body: ScenarioUpload) -> Response:
+        try:
+            scenario = validate_text(body.filename, body.text)
+        except ScenarioError as exc:
+            return _json({"ok": False, "problems": problem_dicts(exc.problems)})
+        return _json({"ok": True, "scenario_id": scenario.id, "title": scenario.title, "problems": [],
+                      "text": f"{body.filename}: ok"})
+
+    @app.post("/api/runs", status_code=201, summary="Upload a scenario: validate, run, keep, return its run",
+              responses={201: {"content": {"application/json": {}}, "description": "the run document"}})
+    def upload(body: ScenarioUpload, request: Request) -> Response:
+        scenario_id, cached = runs.add_upload(body.filename, body.text)
+        response = _run_response(cached, request, 201)
+        response.headers["Location"] = f"/api/scenarios/{scenario_id}"
+        return response
+
+    @app.post("/api/explain", summary="Explain the next decision point against the nominal and foils")
+    def explain(body: ExplainRequest) -> Response:
+        foil = body.foil.model_dump() if body.foil is not None else None
+        run = runs.get(body.scenario_id).run
+        return _json(explain_run(run, body.at_time_s, foil, body.limit_s, alternative=body.alternative).to_dict())
+
+    @app.post("/api/ask", summary="Answer a question in words, e.g. 'why not turn to port?'")
+    def ask(body: AskRequest) -> Response:
+        return _json(ask_run(runs.get(body.scenario_id).run, body.question, body.at_time_s).to_dict())
+
+    @app.post("/api/decisions", status_code=201, summary="Store an accept/decline decision")
+    def add_decision(body: DecisionRequest) -> Response:
+        runs.get(body.scenario_id)
+        return _json(store.add_decision(body.model_dump()), 201)
+
+    @app.get("/api/decisions", summary="Stored decisions, optionally for one scenario and client")
+    def list_decisions(scenario_id: Annotated[str | None, Query(pattern=SCENARIO_ID)] = None,
+                       client_id: Annotated[str | None, Query(max_length=64)] = None) -> Response:
+        return _json({"decisions": store.decisions(scenario_id, client_id)})
+
+    @app.post("/api/study/sessions", status_code=201, summary="Start a study session")
+    def create_session(body: SessionRequest) -> Response:
+        for sid in body.trials:
+            runs.get(sid)
+        return _json(store.create_session(body.participant, body.trials), 201)
+
+    @app.get("/api/study/sessions/{session_id}", summary="A session's progress and answers")
+    def get_session(session_id: SessionPath) -> Response:
+        return _json(store.session(session_id))
+
+    @app.post("/api/study/sessions/{session_id}/trials", status_code=201,
+              summary="Record the decision of the session's next trial")
+    def add_trial(session_id: SessionPath, body: TrialRequest) -> Response:
+        return _json(store.add_trial(session_id, body.model_dump()), 201)
+
+    @app.post("/api/study/sessions/{session_id}/questionnaire", status_code=201,
+              summary="Store the ratings Q1-Q6 and the free-text answers")
+    def questionnaire(session_id: SessionPath, body: QuestionnaireRequest) -> Response:
+        return _json(store.set_questionnaire(session_id, body.model_dump()), 201)
+
+    @app.get("/api/study/export.csv", summary="Every session as CSV, one row per session",
+             responses={200: {"content": {"text/csv": {}}}})
+    def export() -> Response:
+        return Response(study.export_csv(store.sessions()), media_type="text/csv; charset=utf-8",
+                        headers={"Content-Disposition": 'attachment; filename="colav-explain-study.csv"'})
+
+    return app
+
+
+def bind_socket(host: str, port: int) -> socket.socket:
+    """A TCP socket bound to host:port (port 0: any free port); InputError if the address is unavailable."""
+    family = socket.AF_INET6 if ":" in host else socket.AF_INET
+    sock = socket.socket(family, socket.SOCK_STREAM, socket.IPPROTO_TCP)  # a TCP proto: asyncio sets TCP_NODELAY
+    sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    try:
+        sock.bind((host, port))
+    except OSError as exc:
+        sock.close()
+        raise InputError(Problem(f"{host}:{port}", "", f"cannot listen here: {exc.strerror}")) from None
+    return sock
+
+
+def serve(host: str = "127.0.0.1", port: int = 8765, db_path: str | None = None,
+          scenario: str = DEFAULT_SCENARIO) -> None:
+    """Serve the interface until interrupted; prints the address it listens on."""
+    app = create_app(db_path=db_path, default_scenario=scenario)
+    sock = bind_socket(host, port)
+    shown = f"[{host}]" if ":" in host else host
+    if host not in LOOPBACK:
+        print(f"warning: listening on {host}, reachable from other machines; the API has no authentication",
+              file=sys.stderr)
+    threading.Thread(target=app.state.runs.get, args=(scenario,), daemon=True).start()
+    print(f"colav-explain: serving http://{shown}:{sock.getsockname()[1]} (opens on {scenario}; database "
+          f"{app.state.store.path}; Ctrl+C to stop)", flush=True)
+    server = uvicorn.Server(uvicorn.Config(app, log_level="warning"))
+    server.run(sockets=[sock])

@@ -1,0 +1,364 @@
+"""The supervisor page in Debian's chromium: playback, explanations, foils, decisions, study, upload, palettes."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import sqlite3
+from pathlib import Path
+from typing import Any
+
+import pytest
+from webtools import LiveServer, seek_and_wait, wait_until, xai
+
+from colav_explain.explain.api import ask_run, explain_run
+from colav_explain.present.web.palettes import palettes
+
+pytestmark = pytest.mark.browser
+
+REPO = Path(__file__).resolve().parents[2]
+TRIAL_1 = "trial-1-head-on"
+TRIAL_4 = "trial-4-crossing-give-way-and-stand-on"
+
+
+def tid(name: str) -> str:
+    return f"[data-testid={name}]"
+
+
+def text(page: Any, name: str) -> str:
+    return page.locator(tid(name)).inner_text().strip()
+
+
+def foil_text(explanation: Any, role: str) -> str:
+    return next(f["text"] for f in explanation.to_dict()["foils"] if f["role"] == role)
+
+
+def set_range(page: Any, name: str, value: float) -> None:
+    page.evaluate(f"""(() => {{ const el = document.querySelector('[data-testid={name}]');
+        el.value = '{value}'; el.dispatchEvent(new Event('input', {{bubbles: true}})); }})()""")
+
+
+def key(page: Any, k: str) -> None:
+    page.evaluate("document.activeElement && document.activeElement.blur()")
+    page.keyboard.press(k)
+
+
+def run_of(live: LiveServer, scenario_id: str = TRIAL_1) -> Any:
+    return live.app.state.runs.get(scenario_id).run
+
+
+def first_decision(page: Any) -> float:
+    return float(xai(page)["decisionTimes"][0])
+
+
+def test_playback_transport_and_keyboard(open_page: Any) -> None:
+    page = open_page(install_clock=True)
+    s = xai(page)
+    assert s["time"] == 0 and not s["playing"] and s["duration"] > 0
+    page.select_option(tid("speed"), "16")
+    page.click(tid("play"))
+    page.clock.run_for(1000)
+    s = xai(page)
+    assert s["playing"] and s["rate"] == 16 and 10.0 <= s["time"] <= 20.0, s["time"]
+    key(page, "Space")
+    paused = xai(page)
+    assert not paused["playing"]
+    page.clock.run_for(1000)
+    assert xai(page)["time"] == paused["time"]
+    set_range(page, "scrub", 60)
+    assert xai(page)["time"] == 60
+    key(page, "ArrowRight")
+    assert xai(page)["time"] == 65
+    key(page, "Shift+ArrowLeft")
+    assert xai(page)["time"] == 64.5
+    page.click(tid("step-back"))
+    assert xai(page)["time"] == 59.5
+    key(page, "Home")
+    assert xai(page)["time"] == 0
+    page.click(tid("next-decision"))
+    dp = first_decision(page)
+    assert xai(page)["time"] == dp
+    key(page, "]")
+    key(page, "[")
+    assert xai(page)["time"] == dp
+    key(page, "-")
+    assert xai(page)["rate"] == 8
+    key(page, "Space")
+    page.clock.run_for(120_000)
+    s = xai(page)
+    assert s["time"] == s["duration"] and not s["playing"]
+    assert text(page, "time").startswith(f"t = {s['duration']:.1f} s")
+    key(page, "End")
+    page.click(tid("rewind"))
+    assert xai(page)["time"] == 0
+    key(page, "?")
+    assert page.locator(tid("help-dialog")).is_visible() and "Space" in text(page, "help-list")
+    page.keyboard.press("Escape")
+    assert page.locator(tid("help-dialog")).is_hidden()
+
+
+def test_switching_scenarios_fetches_each_run_once(open_page: Any) -> None:
+    page = open_page()
+    runs: list[str] = []
+    page.on("request", lambda r: runs.append(r.url) if "/api/scenarios/" in r.url else None)
+    page.select_option(tid("scenario-select"), TRIAL_4)
+    wait_until(page, f"window.__xai.state().scenarioId === '{TRIAL_4}' && window.__xai.state().ready")
+    assert "crossing" in text(page, "scenario-title").lower() and f"scenario={TRIAL_4}" in page.url
+    page.select_option(tid("scenario-select"), TRIAL_1)
+    page.select_option(tid("scenario-select"), TRIAL_4)
+    wait_until(page, f"window.__xai.state().scenarioId === '{TRIAL_4}'")
+    assert [u.rsplit("/", 1)[1] for u in runs] == [TRIAL_4]
+
+
+def test_decision_point_action_table_and_explanations_match_the_engine(open_page: Any, live: LiveServer,
+                                                                       cli: Any) -> None:
+    page = open_page()
+    run = run_of(live)
+    wait_until(page, "window.__xai.state().ready")
+    printed = cli("explain", TRIAL_1).stdout
+    at_start = explain_run(run, 0.0)
+    for role in ("nominal", "alternative"):
+        assert text(page, f"explanation-{role}") == foil_text(at_start, role)
+        assert foil_text(at_start, role) in printed
+    dp = first_decision(page)
+    s = seek_and_wait(page, dp - 45)
+    expected = explain_run(run, dp - 45)
+    assert s["explanation"]["decision_time_s"] == expected.decision_time_s == dp
+    assert text(page, "decision-countdown") == f"Decision point t = {dp:g} s · in 45 s"
+    fact = expected.to_dict()["fact"]
+    row = text(page, "action-fact")
+    assert fact["maneuver"] in row and f"{fact['course_deg']:03.0f}°" in row
+    for role in ("nominal", "alternative"):
+        assert text(page, f"explanation-{role}") == foil_text(expected, role)
+    dashes = {role: page.eval_on_selector(f"{tid('trajectory-' + role)} polyline",
+                                          "el => getComputedStyle(el).strokeDasharray")
+              for role in ("fact", "alternative", "nominal")}
+    assert len(set(dashes.values())) == 3, dashes
+    assert page.locator(f"{tid('trajectory-fact')} circle").count() == len(fact["trajectory"]["north_m"])
+    assert page.locator("[data-testid^=cpa-fact-]").count() >= 1
+    assert page.locator("[data-testid^=prediction-]").count() == len(run.target_ids)
+    page.evaluate(f"window.__xai.seek({dp + 2})")
+    wait_until(page, "window.__xai.state().ready")
+    assert "ago" in text(page, "decision-countdown") or "now" in text(page, "decision-countdown")
+    page.click(tid("toggle-explanations"))
+    assert page.locator(tid("explanation-nominal")).count() == 0
+    assert "hidden" in text(page, "explanation-note")
+    key(page, "e")
+    wait_until(page, "window.__xai.state().ready")
+    assert page.locator(tid("explanation-nominal")).is_visible()
+
+
+def _click_on_polyline(page: Any, selector: str) -> None:
+    """A real mouse click on a point of an SVG polyline that no other element covers."""
+    x, y = page.evaluate(f"""(() => {{
+        const line = document.querySelector("{selector}");
+        const box = line.ownerSVGElement.getBoundingClientRect();
+        for (const p of line.getAttribute("points").split(" ").reverse()) {{
+            const [x, y] = p.split(",").map(Number);
+            if (document.elementFromPoint(box.x + x, box.y + y) === line) return [box.x + x, box.y + y];
+        }}
+        return null;
+    }})()""")
+    page.mouse.click(x, y)
+
+
+def test_characteristic_candidate_click_and_question(open_page: Any, live: LiveServer) -> None:
+    page = open_page()
+    run = run_of(live)
+    at = first_decision(page) - 30
+    seek_and_wait(page, at)
+    page.select_option(tid("characteristic-select"), "starboard-turn")
+    wait_until(page, "window.__xai.state().ready && window.__xai.state().characteristic === 'starboard-turn'")
+    assert text(page, "explanation-alternative") == foil_text(explain_run(run, at, alternative="starboard-turn"),
+                                                              "alternative")
+    selector = "[data-course-offset='-90'][data-speed-factor='1']"
+    _click_on_polyline(page, selector)
+    foil = {"kind": "candidate", "course_offset_deg": -90, "speed_factor": 1}
+    wait_until(page, "window.__xai.state().requested !== null && window.__xai.state().ready")
+    assert xai(page)["requested"] == foil
+    expected = explain_run(run, at, foil, alternative="starboard-turn")
+    assert text(page, "explanation-requested") == foil_text(expected, "requested")
+    assert page.locator(tid("trajectory-requested")).count() == 1
+    question = "why not turn to port?"
+    page.fill(tid("question-input"), question)
+    page.click(tid("question-submit"))
+    wait_until(page, f"document.querySelector('{tid('answer')}').textContent.includes({json.dumps(question)})")
+    wait_until(page, "window.__xai.state().ready")
+    answer = ask_run(run, question, at)
+    assert answer.interpreted_as in text(page, "answer")
+    assert text(page, "explanation-alternative") == foil_text(answer, "alternative")
+    page.fill(tid("question-input"), "what is the meaning of life")
+    page.click(tid("question-submit"))
+    wait_until(page, f"document.querySelector('{tid('question-error')}').textContent.length > 0")
+
+
+def test_accept_is_stored_and_restored_after_reload(open_page: Any, live: LiveServer) -> None:
+    page = open_page()
+    dp = first_decision(page)
+    seek_and_wait(page, dp - 20)
+    page.click(tid("decision-accept"))
+    wait_until(page, f"document.querySelector('{tid('decision-status')}').textContent.startsWith('Accepted')")
+    with sqlite3.connect(live.db_path) as conn:
+        rows = conn.execute("SELECT scenario_id, decision, decision_time_s, at_time_s FROM decisions").fetchall()
+    assert (TRIAL_1, "accept", dp, dp - 20) in rows
+    page.reload()
+    wait_until(page, "document.body.dataset.ready === 'true'")
+    seek_and_wait(page, dp - 10)
+    assert text(page, "decision-status").startswith("Accepted at t = ")
+
+
+def test_study_session_is_stored_resumed_and_exported(open_page: Any, live: LiveServer) -> None:
+    page = open_page()
+    page.click(tid("study-start"))
+    page.fill(tid("study-participant"), "P-browser")
+    page.click(tid("study-begin"))
+    trials = wait_until(page, "window.__xai.state().study && window.__xai.state().study.trials")
+    decisions = ["accept", "decline", "accept", "accept"]
+    for i, scenario_id in enumerate(trials):
+        if i == 2:
+            page.reload()
+            wait_until(page, "document.body.dataset.ready === 'true'")
+        wait_until(page, f"window.__xai.state().scenarioId === '{scenario_id}' && window.__xai.state().ready "
+                         "&& window.__xai.state().explanation.triggered")
+        assert f"trial {i + 1} of {len(trials)}" in text(page, "study-banner-text")
+        page.click(tid(f"decision-{decisions[i]}"))
+        wait_until(page, "window.__xai.state().study === null || "
+                         f"window.__xai.state().study.results.length === {i + 1}")
+    page.locator(tid("questionnaire")).wait_for(state="visible")
+    ratings = {"q1": 9, "q2": 8, "q3": 10, "q4": 6, "q5": 4, "q6": 9}
+    for k, v in ratings.items():
+        set_range(page, k, v)
+    page.fill(tid("free-alternatives"), "a port turn when COLREGs allow")
+    page.fill(tid("free-timing"), "a minute before the maneuver")
+    page.reload()
+    wait_until(page, "document.body.dataset.ready === 'true'")
+    page.locator(tid("questionnaire")).wait_for(state="visible")
+    assert page.input_value(tid("q3")) == "10"
+    assert page.input_value(tid("free-timing")) == "a minute before the maneuver"
+    page.fill(tid("free-comments"), "useful")
+    page.click(tid("questionnaire-submit"))
+    page.locator(tid("export-csv")).wait_for(state="visible")
+    exported = page.request.get(live.url + page.get_attribute(tid("export-csv"), "href")).text()
+    row = next(r for r in csv.DictReader(io.StringIO(exported)) if r["participant"] == "P-browser")
+    assert [row[f"trial_{i + 1}_decision"] for i in range(4)] == decisions
+    assert {k: int(row[k]) for k in ratings} == ratings and row["comments"] == "useful"
+    with sqlite3.connect(live.db_path) as conn:
+        stored = conn.execute("SELECT q1, q6, timing FROM questionnaires WHERE session_id = ?",
+                              (row["session_id"],)).fetchone()
+    assert stored == (9, 9, "a minute before the maneuver")
+    assert page.locator(tid("study-banner")).is_hidden()
+
+
+def test_upload_shows_validation_errors_with_key_paths(open_page: Any, cli: Any, tmp_path: Path) -> None:
+    page = open_page()
+    source = (REPO / "scenarios" / f"{TRIAL_1}.yaml").read_text(encoding="utf-8")
+    bad = tmp_path / "broken-trial.yaml"
+    bad.write_text(source.replace(f"id: {TRIAL_1}", "id: broken-trial").replace("duration_s: 400", "duration_s: -5")
+                   .replace("time_step_s: 0.5", "time_step_s: 0.5\nweather: calm"), encoding="utf-8")
+    page.set_input_files(tid("upload-input"), str(bad))
+    page.locator(tid("upload-problems")).wait_for(state="visible")
+    shown = [li.strip() for li in page.locator(f"{tid('upload-problems-list')} li").all_inner_texts()]
+    printed = cli("validate", bad.name, cwd=tmp_path).stderr.strip().splitlines()
+    assert shown == printed and any("duration_s" in line for line in shown) and any("weather" in line for line in shown)
+    good = tmp_path / "uploaded-head-on.yaml"
+    good.write_text(source.replace(f"id: {TRIAL_1}", "id: uploaded-head-on"), encoding="utf-8")
+    page.set_input_files(tid("upload-input"), str(good))
+    wait_until(page, "window.__xai.state().scenarioId === 'uploaded-head-on'")
+    assert page.locator(tid("upload-problems")).is_hidden()
+    assert page.input_value(tid("scenario-select")) == "uploaded-head-on"
+
+
+def test_map_overlays_zoom_pan_and_target_table(open_page: Any, live: LiveServer) -> None:
+    page = open_page(TRIAL_4)
+    seek_and_wait(page, first_decision(page) - 30)
+    assert text(page, "vector-mode") == "VECTORS TRUE · 1 min · GND STAB"
+    key(page, "v")
+    page.select_option(tid("vector-time"), "2")
+    assert text(page, "vector-mode") == "VECTORS RELATIVE · 2 min · GND STAB"
+    assert page.locator(".vector.relative").count() == 2
+    page.check(tid("toggle-guard"))
+    assert page.locator(tid("guard-ring")).count() == 1
+    page.uncheck(tid("toggle-track"))
+    assert page.locator(".past circle").count() == 0
+    page.check(tid("toggle-track"))
+    assert page.locator(".past circle").count() > 0
+    assert page.locator(tid("north-arrow")).is_visible()
+    s0 = xai(page)
+    own_length = live.app.state.runs.get(TRIAL_4).run.plans[0].observation.own.model.length_m
+    hull = page.locator(tid("ship-own")).bounding_box()
+    assert max(hull["width"], hull["height"]) == pytest.approx(18, abs=2)
+    page.click(tid("zoom-in"))
+    assert xai(page)["scale"] == pytest.approx(s0["scale"] * 1.5)
+    label = text(page, "scale-bar-label")
+    box = page.locator(tid("map")).bounding_box()
+    page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+    page.mouse.wheel(0, -600)
+    wait_until(page, f"window.__xai.state().scale > {s0['scale'] * 1.6}")
+    assert text(page, "scale-bar-label") != label
+    before = xai(page)["center"]
+    page.mouse.down()
+    page.mouse.move(box["x"] + box["width"] / 2 + 120, box["y"] + box["height"] / 2 + 60, steps=5)
+    page.mouse.up()
+    after = xai(page)["center"]
+    assert after["e"] < before["e"] and after["n"] > before["n"]
+    page.click(tid("zoom-fit"))
+    while xai(page)["scale"] * own_length < 40:
+        page.click(tid("zoom-in"))
+    page.evaluate("window.__xai.seek(window.__xai.state().time)")
+    hull = page.locator(tid("ship-own")).bounding_box()
+    true_px = own_length * xai(page)["scale"]
+    assert true_px * 0.7 <= max(hull["width"], hull["height"]) <= true_px * 1.05
+    page.click(tid("sort-range_m"))
+    order = page.eval_on_selector_all("[data-target]", "rows => rows.map(r => r.dataset.target)")
+    ranges = {r["target_id"]: r["range_m"] for r in xai(page)["situations"]}
+    assert order == sorted(ranges, key=ranges.get)
+    page.click(tid("sort-range_m"))
+    assert page.eval_on_selector_all("[data-target]", "rows => rows.map(r => r.dataset.target)") == order[::-1]
+    page.fill(tid("cpa-limit"), "5000")
+    page.fill(tid("tcpa-limit"), "3600")
+    page.press(tid("tcpa-limit"), "Enter")
+    page.evaluate("document.activeElement.blur()")
+    wait_until(page, "document.querySelectorAll('tr.danger').length === 2")
+    assert "flash" in page.get_attribute(tid("ship-TS1"), "class")
+    page.click(tid("ack-TS1"))
+    classes = page.get_attribute(tid("ship-TS1"), "class")
+    assert "danger" in classes and "flash" not in classes
+
+
+def _luminance(hex_colour: str) -> float:
+    channels = [int(hex_colour[i:i + 2], 16) / 255 for i in (1, 3, 5)]
+    lin = [c / 12.92 if c <= 0.03928 else ((c + 0.055) / 1.055) ** 2.4 for c in channels]
+    return 0.2126 * lin[0] + 0.7152 * lin[1] + 0.0722 * lin[2]
+
+
+def _contrast(a: str, b: str) -> float:
+    la, lb = sorted((_luminance(a), _luminance(b)), reverse=True)
+    return (la + 0.05) / (lb + 0.05)
+
+
+@pytest.mark.parametrize("name", ["day", "dusk", "night"])
+def test_palettes_are_legible(name: str) -> None:
+    p = palettes()["palettes"][name]
+    for background in ("panel", "panel_alt", "tint_nominal", "tint_alternative", "tint_requested"):
+        assert _contrast(p["text"], p[background]) >= 4.5, background
+    for line in ("fact", "alternative", "requested", "own", *p["targets"]):
+        assert _contrast(p.get(line, line), p["sea"]) >= 3.0, line
+
+
+def test_palette_screenshots(open_page: Any) -> None:
+    page = open_page()
+    seek_and_wait(page, first_decision(page) - 45)
+    shots = REPO / "artifacts" / "screenshots"
+    shots.mkdir(parents=True, exist_ok=True)
+    (REPO / "docs" / "img").mkdir(parents=True, exist_ok=True)
+    for name in ("day", "dusk", "night"):
+        page.select_option(tid("palette-select"), name)
+        assert page.evaluate("document.documentElement.dataset.palette") == name
+        sea = palettes()["palettes"][name]["sea"]
+        rgb = tuple(int(sea[i:i + 2], 16) for i in (1, 3, 5))
+        assert page.eval_on_selector(".map-pane", "el => getComputedStyle(el).backgroundColor") == f"rgb{rgb}"
+        page.screenshot(path=str(shots / f"{name}.png"))
+        if name == "dusk":
+            page.screenshot(path=str(REPO / "docs" / "img" / "interface-dusk.png"))
+    assert all((shots / f"{n}.png").stat().st_size > 20_000 for n in ("day", "dusk", "night"))
