@@ -9,20 +9,8 @@ from numpy.typing import ArrayLike, NDArray
 
 KNOT_MPS = 1852.0 / 3600.0
 """One knot in metres per second."""
-CABLE_M = 185.2
-"""One cable (a tenth of a nautical mile) in metres."""
 NAUTICAL_MILE_M = 1852.0
 """One nautical mile in metres."""
-
-
-def deg_to_rad(value_deg: ArrayLike) -> NDArray[np.float64]:
-    """Degrees to radians (array in, array out)."""
-    return np.deg2rad(np.asarray(value_deg, dtype=float))
-
-
-def rad_to_deg(value_rad: ArrayLike) -> NDArray[np.float64]:
-    """Radians to degrees (array in, array out)."""
-    return np.rad2deg(np.asarray(value_rad, dtype=float))
 
 
 def deg(value_rad: float) -> float:
@@ -38,11 +26,6 @@ def rad(value_deg: float) -> float:
 def mps_to_knots(speed_mps: float) -> float:
     """Metres per second to knots."""
     return speed_mps / KNOT_MPS
-
-
-def knots_to_mps(speed_kn: float) -> float:
-    """Knots to metres per second."""
-    return speed_kn * KNOT_MPS
 
 
 def wrap_to_pi(angle_rad: ArrayLike) -> NDArray[np.float64]:

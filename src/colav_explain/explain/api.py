@@ -192,6 +192,13 @@ def default_foils(plan: PlanResult, alternative: str | None = None,
     return out
 
 
+def _foils_for(plan: PlanResult, spec: FoilSpec | None, alternative: str | None) -> list[tuple[str, FoilSpec]]:
+    """A characteristic asked for as the foil is the alternative; any other spec is a requested foil."""
+    if spec is not None and spec.kind == "characteristic" and alternative is None:
+        return default_foils(plan, spec.characteristic)
+    return default_foils(plan, alternative, spec)
+
+
 def explain_run(run: RunRecord, at_time_s: float = 0.0, foil: dict[str, Any] | FoilSpec | None = None,
                 limit_s: float = DEFAULT_LIMIT_S, alternative: str | None = None,
                 question: str | None = None, interpreted_as: str | None = None) -> Explanation:
@@ -202,11 +209,7 @@ def explain_run(run: RunRecord, at_time_s: float = 0.0, foil: dict[str, Any] | F
     point = look_ahead(run, at_time_s, limit_s)
     plan = point.plan
     index = round(plan.time_s / run.params.period_s)
-    if spec is not None and spec.kind == "characteristic" and alternative is None:
-        foils = default_foils(plan, spec.characteristic)
-    else:
-        foils = default_foils(plan, alternative, spec)
-    e = explain_plan(plan, foils, run.scenario.id, point, index, limit_s)
+    e = explain_plan(plan, _foils_for(plan, spec, alternative), run.scenario.id, point, index, limit_s)
     if question is None:
         return e
     text = f"Q: {question}\n(understood as: {interpreted_as})\n{e.text}"
@@ -225,11 +228,7 @@ def explain(run_or_plan: RunRecord | PlanResult, foil: dict[str, Any] | FoilSpec
     if isinstance(run_or_plan, RunRecord):
         return explain_run(run_or_plan, at_time_s, foil, limit_s, alternative)
     spec = foil if isinstance(foil, FoilSpec) or foil is None else parse_foil(foil)
-    if spec is not None and spec.kind == "characteristic" and alternative is None:
-        foils = default_foils(run_or_plan, spec.characteristic)
-    else:
-        foils = default_foils(run_or_plan, alternative, spec)
-    return explain_plan(run_or_plan, foils, limit_s=limit_s)
+    return explain_plan(run_or_plan, _foils_for(run_or_plan, spec, alternative), limit_s=limit_s)
 
 
 def ask_run(run: RunRecord, question: str, at_time_s: float = 0.0, limit_s: float = DEFAULT_LIMIT_S) -> Explanation:

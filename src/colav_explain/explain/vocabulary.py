@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from colav_explain.units import mps_to_knots
+from colav_explain.units import NAUTICAL_MILE_M, mps_to_knots
 
 TERM_LABELS = {
     "collision": "collision risk", "colregs": "COLREG compliance", "transition": "maneuver transition",
@@ -32,8 +32,8 @@ RULE_DUTIES = {
 
 def distance(m: float) -> str:
     """A distance as a navigator reads it at this scale: metres, rounded to 5 m above 100 m."""
-    if m >= 1852.0:
-        return f"{m / 1852.0:.2f} NM"
+    if m >= NAUTICAL_MILE_M:
+        return f"{m / NAUTICAL_MILE_M:.2f} NM"
     return f"{round(m / 5.0) * 5:.0f} m" if m >= 100.0 else f"{m:.0f} m"
 
 

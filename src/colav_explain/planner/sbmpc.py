@@ -36,11 +36,6 @@ class PlannerMemory:
     the target is passed and clear (Rule 13(d) for overtaking; it also keeps give-way and stand-on roles
     from flickering when the range briefly opens during a maneuver)."""
 
-    @property
-    def is_nominal(self) -> bool:
-        """True when the last plan added no offset to the autopilot references."""
-        return self.course_offset_rad == 0.0 and self.speed_factor == 1.0
-
 
 NOMINAL_MEMORY = PlannerMemory()
 """The memory of a planner that has not manoeuvred (follows the autopilot)."""

@@ -7,8 +7,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
-import numpy as np
-
 from colav_explain.scenario.model import Scenario
 from colav_explain.sim.guidance import RouteGeometry, guide, update_leg
 from colav_explain.sim.state import Observation, OwnShipState, TargetStates
@@ -66,7 +64,3 @@ def step(world: World, course_offset_rad: float, speed_factor: float, dt_s: floa
                                      tg.speed_mps, tg.length_m, tg.width_m)
     return World(world.time_s + dt_s, new_own, new_targets)
 
-
-def separation_m(world: World) -> np.ndarray:
-    """Distance from own ship to every target."""
-    return np.hypot(world.targets.north_m - world.own.north_m, world.targets.east_m - world.own.east_m)
