@@ -351,14 +351,85 @@ def test_palette_screenshots(open_page: Any) -> None:
     seek_and_wait(page, first_decision(page) - 45)
     shots = REPO / "artifacts" / "screenshots"
     shots.mkdir(parents=True, exist_ok=True)
-    (REPO / "docs" / "img").mkdir(parents=True, exist_ok=True)
     for name in ("day", "dusk", "night"):
         page.select_option(tid("palette-select"), name)
         assert page.evaluate("document.documentElement.dataset.palette") == name
         sea = palettes()["palettes"][name]["sea"]
         rgb = tuple(int(sea[i:i + 2], 16) for i in (1, 3, 5))
         assert page.eval_on_selector(".map-pane", "el => getComputedStyle(el).backgroundColor") == f"rgb{rgb}"
-        page.screenshot(path=str(shots / f"{name}.png"))
-        if name == "dusk":
-            page.screenshot(path=str(REPO / "docs" / "img" / "interface-dusk.png"))
+        page.screenshot(path=str(shots / f"{name}.png"))  # docs/img/interface-dusk.png is a reviewed copy
     assert all((shots / f"{n}.png").stat().st_size > 20_000 for n in ("day", "dusk", "night"))
+
+
+def _circles(page: Any, selector: str) -> int:
+    return page.locator(f"{selector} circle").count()
+
+
+def test_target_layer_toggle_hides_prediction_vector_and_track_and_is_restored(open_page: Any) -> None:
+    page = open_page(TRIAL_4)
+    seek_and_wait(page, first_decision(page) - 30)
+    ids = [s["target_id"] for s in xai(page)["situations"]]
+    assert len(ids) == 2
+    first, other = ids
+    cls = page.get_attribute(tid(f"ship-{first}"), "class").split()
+    tgt = next(c for c in cls if c.startswith("tgt-"))
+    assert _circles(page, tid(f"prediction-{first}")) > 0 and _circles(page, f".past.{tgt}") > 0
+    assert page.locator(f".vector.{tgt}").count() == 1
+    assert page.is_checked(tid(f"target-toggle-{first}"))
+    page.click(tid(f"target-toggle-{first}"))
+    assert not page.is_checked(tid(f"target-toggle-{first}"))
+    assert page.locator(tid(f"prediction-{first}")).count() == 0
+    assert _circles(page, f".past.{tgt}") == 0 and page.locator(f".vector.{tgt}").count() == 0
+    assert _circles(page, tid(f"prediction-{other}")) > 0
+    assert "dimmed" in page.get_attribute(tid(f"ship-{first}"), "class")
+    assert xai(page)["selected"] is None and xai(page)["hidden"] == [first]  # the toggle does not select
+    page.reload()
+    wait_until(page, "document.body.dataset.ready === 'true'")
+    seek_and_wait(page, first_decision(page) - 30)
+    assert xai(page)["hidden"] == [first] and not page.is_checked(tid(f"target-toggle-{first}"))
+    assert page.locator(tid(f"prediction-{first}")).count() == 0
+    page.focus(tid(f"target-toggle-{first}"))
+    page.keyboard.press("Space")
+    assert xai(page)["hidden"] == [] and page.is_checked(tid(f"target-toggle-{first}"))
+    assert _circles(page, tid(f"prediction-{first}")) > 0
+    assert "dimmed" not in page.get_attribute(tid(f"ship-{first}"), "class")
+
+
+def test_selected_target_marks_and_detail_panel(open_page: Any, live: LiveServer) -> None:
+    page = open_page(TRIAL_1)
+    dp = first_decision(page)
+    s = seek_and_wait(page, dp - 45)
+    doc = page.request.get(f"{live.url}/api/scenarios/{TRIAL_1}").json()
+    situation = doc["plans"][s["planIndex"]]["situations"][0]
+    target = situation["target_id"]
+    assert not page.locator(tid("target-detail")).is_visible()
+    page.click(tid(f"target-row-{target}"))
+    assert page.locator(tid("target-detail")).is_visible()
+    assert text(page, "target-detail-id") == target
+    assert text(page, "target-detail-cpa") == f"{round(situation['cpa_m'])} m"
+    assert text(page, "target-detail-range") == f"{round(situation['range_m'])} m"
+    assert situation["situation"] in text(page, "target-detail-situation")
+    expected = explain_run(run_of(live), dp - 45).to_dict()
+    fact_cpa = next(m for m in expected["fact"]["measures"]["targets"] if m["id"] == target)["cpa_m"]
+    assert text(page, "target-detail-cpa-fact").startswith(f"{round(fact_cpa)} m")
+    alternative = next(f for f in expected["foils"] if f["role"] == "alternative")
+    alt_cpa = next(m for m in alternative["measures"]["targets"] if m["id"] == target)["cpa_m"]
+    assert text(page, "target-detail-cpa-alternative").startswith(f"{round(alt_cpa)} m")
+    assert page.locator(tid(f"selected-marks-{target}")).count() == 1
+    assert page.get_attribute(tid(f"target-row-{target}"), "aria-selected") == "true"
+    range_before = text(page, "target-detail-range")
+    seek_and_wait(page, dp + 20)
+    later = doc["plans"][xai(page)["planIndex"]]["situations"][0]
+    assert text(page, "target-detail-range") == f"{round(later['range_m'])} m" != range_before
+    page.click(tid(f"target-row-{target}"))
+    assert not page.locator(tid("target-detail")).is_visible()
+    assert page.locator(tid(f"selected-marks-{target}")).count() == 0
+    page.click(tid(f"ship-{target}"))
+    assert xai(page)["selected"] == target and page.locator(tid("target-detail")).is_visible()
+    page.click(tid("target-detail-close"))
+    assert xai(page)["selected"] is None
+    page.focus(tid(f"target-row-{target}"))
+    page.keyboard.press("Enter")
+    assert xai(page)["selected"] == target and not xai(page)["playing"]
+    page.keyboard.press("Space")
+    assert xai(page)["selected"] is None and not xai(page)["playing"]

@@ -6,13 +6,14 @@ import { api } from "./api.js";
 import { PlaybackClock } from "./clock.js";
 import { escapeHtml } from "./format.js";
 import { MapView } from "./map.js";
-import { ActionPanel, TargetTable } from "./panels.js";
+import { ActionPanel, TargetDetail, TargetTable } from "./panels.js";
 import { RunModel } from "./run.js";
 import { Study } from "./study.js";
 import { SHORTCUTS, Transport } from "./transport.js";
 
 const PREFS_KEY = "colav.prefs";
 const CLIENT_KEY = "colav.client";
+const HIDDEN_KEY = "colav.hiddenTargets";
 const STUDY_LEAD_S = 60;
 const $ = (id) => document.querySelector(`[data-testid=${id}]`);
 
@@ -33,13 +34,14 @@ const state = {
   decisions: new Map(),
   acked: new Set(),
   selected: null,
+  hidden: new Set(),
   planIndex: -1,
   palette: "dusk",
   options: { vectorMode: "true", vectorMinutes: 1, pastTrack: true, guardRing: false, candidates: true },
   limits: { cpaM: 150, tcpaS: 120 },
 };
 
-let clock, map, actions, targets, transport, study;
+let clock, map, actions, targets, detail, transport, study;
 
 function clientId() {
   let id = localStorage.getItem(CLIENT_KEY);
@@ -61,6 +63,36 @@ function loadPrefs() {
   Object.assign(state.limits, prefs.limits || {});
   if (typeof prefs.explanations === "boolean") state.explanations = prefs.explanations;
   return prefs.palette;
+}
+
+/** Per-scenario layer toggles: {scenarioId: [target ids whose prediction, vector and track are hidden]}. */
+function hiddenTargets() {
+  try {
+    const all = JSON.parse(localStorage.getItem(HIDDEN_KEY) || "{}");
+    return all && typeof all === "object" ? all : {};
+  } catch {
+    return {};
+  }
+}
+
+function loadHidden(scenarioId) {
+  const ids = hiddenTargets()[scenarioId];
+  state.hidden = new Set(Array.isArray(ids) ? ids.filter((id) => typeof id === "string") : []);
+}
+
+function toggleTarget(id) {
+  if (state.hidden.has(id)) state.hidden.delete(id);
+  else state.hidden.add(id);
+  const all = hiddenTargets();
+  if (state.hidden.size) all[state.run.id] = [...state.hidden].sort();
+  else delete all[state.run.id];
+  localStorage.setItem(HIDDEN_KEY, JSON.stringify(all));
+  render();
+}
+
+function selectTarget(id) {
+  state.selected = id === null || state.selected === id ? null : id;
+  render();
 }
 
 // ---------------------------------------------------------------------------------------------- palette
@@ -232,6 +264,7 @@ async function openScenario(id, { doc = null, startAt = null } = {}) {
   Object.assign(state, { run, requested: null, answer: null, explanation: null, shownKey: null, wantedKey: null, explainError: null, planIndex: -1, selected: null });
   state.acked.clear();
   state.decisions.clear();
+  loadHidden(id);
   showAnswer();
   $("scenario-select").value = id;
   $("scenario-title").textContent = run.title;
@@ -289,10 +322,12 @@ function render() {
   actions.tick(t);
   actions.setStatus(explanation?.triggered ? decisionText() : "");
   $("explain-status").textContent = state.explanations && state.wantedKey !== state.shownKey ? "updating…" : "";
-  const dangerous = targets.render(plan.situations, run.targets, state.acked, state.selected);
+  const dangerous = targets.render(plan.situations, run.targets, state.acked, state.selected, state.hidden);
   state.planIndex = pi;
   const display = explanation ? run.displayPlan(explanation.plan_index, explanation) : run.displayPlan(pi, null);
-  map.draw({ run, time: t, display, dangerous, acked: state.acked, selected: state.selected, options: { ...state.options, guardRadius: state.limits.cpaM } });
+  map.draw({ run, time: t, display, dangerous, acked: state.acked, selected: state.selected, hidden: state.hidden, options: { ...state.options, guardRadius: state.limits.cpaM } });
+  const index = run.targets.findIndex((s) => s.id === state.selected);
+  detail.render(plan.situations.find((s) => s.target_id === state.selected), run.targets[index], index, display);
   const o = state.options;
   $("vector-mode").textContent = `VECTORS ${o.vectorMode === "true" ? "TRUE" : "RELATIVE"} · ${o.vectorMinutes} min · GND STAB`;
 }
@@ -356,16 +391,18 @@ async function main() {
   clock = new PlaybackClock(() => render());
   map = new MapView($("map"), {
     scaleBar: $("scale-bar-line"), scaleLabel: $("scale-bar-label"), onCandidate: chooseCandidate,
-    onTarget: (id) => { state.selected = state.selected === id ? null : id; render(); }, onViewChange: () => render(),
+    onTarget: selectTarget, onViewChange: () => render(),
   });
   const labels = bindControls();
   actions = new ActionPanel($("action-panel"), { onDecision: decide, labels });
   targets = new TargetTable($("target-panel"), {
-    onSelect: (id) => { state.selected = state.selected === id ? null : id; render(); },
+    onSelect: selectTarget,
+    onToggle: toggleTarget,
     onAck: (id) => { state.acked.add(id); render(); },
     onLimits: (limits) => { state.limits = limits; savePrefs(); render(); },
   });
   targets.setLimits(state.limits);
+  detail = new TargetDetail($("target-detail"), { onClose: () => selectTarget(null) });
   transport = new Transport($("transport"), clock, {
     run: () => state.run,
     actions: {
@@ -387,6 +424,7 @@ async function main() {
       explanation: state.explanation, requested: state.requested, characteristic: state.characteristic,
       options: { ...state.options }, limits: { ...state.limits }, scale: map.scale, center: { ...map.center },
       decisionTimes: state.run?.decisionTimes ?? [], study: study.session,
+      selected: state.selected, hidden: [...state.hidden].sort(),
       situations: state.run && state.planIndex >= 0 ? state.run.plans[state.planIndex].situations : [],
     }),
   };

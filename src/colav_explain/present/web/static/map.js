@@ -162,9 +162,13 @@ export class MapView {
       .join(" ");
   }
 
-  /** Redraw for one clock frame; `frame` = {run, time, display, options, dangerous, acked, selected}. */
+  /**
+   * Redraw for one clock frame; `frame` = {run, time, display, options, dangerous, acked, selected, hidden}
+   * (`hidden`: target ids whose prediction, vector and past track are not drawn; the symbol is dimmed).
+   */
   draw(frame) {
-    const key = `${frame.run.id}|${frame.display.index}|${frame.display.lines.map((l) => `${l.role}:${l.index}`).join(",")}|${frame.options.candidates}`;
+    frame.hidden = frame.hidden || new Set();
+    const key = `${frame.run.id}|${frame.display.index}|${frame.display.lines.map((l) => `${l.role}:${l.index}`).join(",")}|${frame.options.candidates}|${[...frame.hidden].sort().join(",")}`;
     if (key !== this._staticKey) {
       this._drawStatic(frame);
       this._staticKey = key;
@@ -172,7 +176,7 @@ export class MapView {
     this._drawDynamic(frame);
   }
 
-  _drawStatic({ run, display, options }) {
+  _drawStatic({ run, display, options, hidden }) {
     for (const name of ["route", "candidates", "predictions", "trajectories", "cpa", "ghosts"]) this.layers[name].replaceChildren();
     const route = run.doc.own_ship.route.waypoints_m;
     svgEl("polyline", { class: "route", points: route.map(([n, e]) => this.project(n, e).join(",")).join(" ") }, this.layers.route);
@@ -183,6 +187,7 @@ export class MapView {
     const plan = display.plan;
     if (options.candidates) this._drawCandidates(plan, display);
     plan.targets_prediction.forEach((p) => {
+      if (hidden.has(p.id)) return;
       const i = run.targets.findIndex((s) => s.id === p.id);
       this._dots(p, `prediction ${targetClass(i)}`, this.layers.predictions, 1.8).setAttribute("data-testid", `prediction-${p.id}`);
     });
@@ -202,7 +207,7 @@ export class MapView {
       const [dx, dy, anchor] = CPA_LABEL[c.role] || CPA_LABEL.fact;
       svgEl("text", { x: ox + dx, y: oy + dy, "text-anchor": anchor, class: "cpa-label" }, g, `CPA ${distance(c.cpa)}`);
     }
-    this._drawGhosts(run, display);
+    this._drawGhosts(run, display, hidden);
   }
 
   _drawCandidates(plan, display) {
@@ -220,12 +225,13 @@ export class MapView {
     }
   }
 
-  _drawGhosts(run, display) {
+  _drawGhosts(run, display, hidden) {
     const first = display.lines[0].trajectory;
     const [x, y] = this.project(first.north_m[0], first.east_m[0]);
     svgEl("circle", { class: "ghost own", cx: x, cy: y, r: 6 }, this.layers.ghosts);
     svgEl("text", { class: "ghost-label", x: x + 9, y: y + 4 }, this.layers.ghosts, `decision point t = ${display.time} s`);
     display.plan.targets_prediction.forEach((p) => {
+      if (hidden.has(p.id)) return;
       const i = run.targets.findIndex((s) => s.id === p.id);
       const [tx, ty] = this.project(p.north_m[0], p.east_m[0]);
       svgEl("circle", { class: `ghost ${targetClass(i)}`, cx: tx, cy: ty, r: 5 }, this.layers.ghosts);
@@ -239,21 +245,22 @@ export class MapView {
     svgEl("circle", { cx: x1, cy: y1, r: 1.8, class: `vector-end ${cls}` }, this.layers.vectors);
   }
 
-  _drawDynamic({ run, time, options, dangerous, acked, selected }) {
+  _drawDynamic({ run, time, options, dangerous, acked, selected, hidden }) {
     for (const name of ["track", "guard", "vectors", "ships"]) this.layers[name].replaceChildren();
     const own = run.own(time);
     const ownV = [own.speed * Math.cos((own.course * Math.PI) / 180), own.speed * Math.sin((own.course * Math.PI) / 180)];
     const ships = run.targets.map((_, i) => run.target(i, time));
+    const layered = ships.filter((s) => !hidden.has(s.id));
     if (options.pastTrack) {
       this._dots(this._asTrack(run.pastTrack(null, time, 10, 12)), "past own", this.layers.track, 1.6);
-      ships.forEach((s) => this._dots(this._asTrack(run.pastTrack(s.index, time, 10, 12)), `past ${targetClass(s.index)}`, this.layers.track, 1.6));
+      layered.forEach((s) => this._dots(this._asTrack(run.pastTrack(s.index, time, 10, 12)), `past ${targetClass(s.index)}`, this.layers.track, 1.6));
     }
     if (options.guardRing) {
       const [x, y] = this.project(own.north, own.east);
       svgEl("circle", { cx: x, cy: y, r: options.guardRadius * this.scale, class: "guard-ring", "data-testid": "guard-ring" }, this.layers.guard);
     }
     if (options.vectorMode === "true") this._vector(own, ...ownV, options.vectorMinutes, "own");
-    for (const s of ships) {
+    for (const s of layered) {
       const v = [s.speed * Math.cos((s.course * Math.PI) / 180), s.speed * Math.sin((s.course * Math.PI) / 180)];
       const rel = options.vectorMode === "relative";
       this._vector(s, rel ? v[0] - ownV[0] : v[0], rel ? v[1] - ownV[1] : v[1], options.vectorMinutes, `${targetClass(s.index)} ${options.vectorMode}`);
@@ -261,12 +268,12 @@ export class MapView {
     svgEl("polygon", { points: this._hull(own), class: "ship own", "data-testid": "ship-own" }, this.layers.ships);
     for (const s of ships) {
       const danger = dangerous.has(s.id);
-      const cls = `ship ${targetClass(s.index)}${danger ? " danger" : ""}${danger && !acked.has(s.id) ? " flash" : ""}`;
+      const cls = `ship ${targetClass(s.index)}${danger ? " danger" : ""}${danger && !acked.has(s.id) ? " flash" : ""}${hidden.has(s.id) ? " dimmed" : ""}${selected === s.id ? " selected" : ""}`;
       const hull = svgEl("polygon", { points: this._hull(s), class: cls, "data-testid": `ship-${s.id}` }, this.layers.ships);
       hull.addEventListener("pointerdown", () => this.onTarget(s.id)); // the hull is redrawn every frame: no click
       const [x, y] = this.project(s.north, s.east);
-      svgEl("text", { x: x + 11, y: y - 9, class: `ship-label ${targetClass(s.index)}` }, this.layers.ships, s.id);
-      if (selected === s.id) this._selectionMarks(x, y);
+      svgEl("text", { x: x + 11, y: y - 9, class: `ship-label ${targetClass(s.index)}${hidden.has(s.id) ? " dimmed" : ""}` }, this.layers.ships, s.id);
+      if (selected === s.id) this._selectionMarks(x, y, s.id, Math.max(14, 0.6 * Math.max(s.length * this.scale, MIN_LENGTH_PX)));
     }
   }
 
@@ -274,12 +281,12 @@ export class MapView {
     return { north_m: points.map((p) => p[0]), east_m: points.map((p) => p[1]) };
   }
 
-  _selectionMarks(x, y) {
-    const r = 14;
+  /** IMO "selected target": square corner marks around the symbol. */
+  _selectionMarks(x, y, id, r) {
     const k = 5;
     const d = [[-1, -1], [1, -1], [1, 1], [-1, 1]]
       .map(([sx, sy]) => `M${x + sx * r},${y + sy * r + -sy * k} L${x + sx * r},${y + sy * r} L${x + sx * r + -sx * k},${y + sy * r}`)
       .join(" ");
-    svgEl("path", { d, class: "selected-marks" }, this.layers.ships);
+    svgEl("path", { d, class: "selected-marks", "data-testid": `selected-marks-${id}` }, this.layers.ships);
   }
 }
