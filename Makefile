@@ -35,10 +35,12 @@ demo: $(STAMP)
 
 test: $(TEST_STAMP) chromium
 	$(BIN)/ruff check src tests scripts
+	$(BIN)/mypy
 	$(BIN)/python -m pytest -q
 
 lint: $(TEST_STAMP)
 	$(BIN)/ruff check src tests scripts
+	$(BIN)/mypy
 
 bench: $(STAMP)
 	$(BIN)/colav-explain bench

@@ -12,6 +12,7 @@ import math
 import statistics
 import time
 from collections.abc import Callable
+from functools import partial
 
 from colav_explain.explain.api import explain_run
 from colav_explain.pipeline import run_scenario
@@ -55,7 +56,7 @@ def run_benchmarks(repeats: int = 50) -> str:
              f"rollouts integrated every {params.prediction_step_s:g} s"]
     for name, targets in (("1 target (head-on)", _CASE_A), ("4 targets", _CASE_B)):
         obs = _observation(targets)
-        ms = _median_ms(lambda obs=obs: plan(obs, NOMINAL_MEMORY, params), repeats)
+        ms = _median_ms(partial(plan, obs, NOMINAL_MEMORY, params), repeats)
         lines.append(f"  plan(), {name}: median {ms:.2f} ms")
     scenario = load("trial-4-crossing-give-way-and-stand-on")
     small = max(repeats // 10, 3)

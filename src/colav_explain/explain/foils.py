@@ -63,12 +63,12 @@ def parse_foil(data: dict[str, Any] | None, source: str = "<request>") -> FoilSp
         return None
     if not isinstance(data, dict):
         raise RequestError(Problem(source, "foil", "expected an object with a 'kind'"))
-    kind = data.get("kind")
+    if data.get("kind") not in FOIL_KINDS:
+        raise RequestError(Problem(source, "foil.kind", f"unknown foil kind {data.get('kind')!r}; expected one of "
+                                                        + ", ".join(FOIL_KINDS)))
+    kind = str(data["kind"])
     allowed = {"kind"} | {"nominal": set(), "characteristic": {"characteristic"},
                           "candidate": {"course_offset_deg", "speed_factor"}}.get(kind, {"target"})
-    if kind not in FOIL_KINDS:
-        raise RequestError(Problem(source, "foil.kind", f"unknown foil kind {kind!r}; expected one of "
-                                                        + ", ".join(FOIL_KINDS)))
     extra = set(data) - allowed
     if extra:
         raise RequestError(Problem(source, f"foil.{sorted(extra)[0]}", f"not a field of a {kind} foil; expected "
@@ -80,6 +80,7 @@ def parse_foil(data: dict[str, Any] | None, source: str = "<request>") -> FoilSp
         for key, value in (("course_offset_deg", course), ("speed_factor", speed)):
             if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
                 raise RequestError(Problem(source, f"foil.{key}", f"expected a finite number, got {value!r}"))
+        assert isinstance(course, int | float) and isinstance(speed, int | float)  # checked just above
         return FoilSpec("candidate", course_offset_deg=float(course), speed_factor=float(speed))
     if kind in TARGET_KINDS:
         target = data.get("target")
@@ -105,7 +106,9 @@ def parse_candidate_text(text: str, source: str = "--foil") -> FoilSpec:
     except ValueError:
         raise RequestError(Problem(source, "", f"expected COURSE_DEG,SPEED_FACTOR such as '-30,1', got {text!r}")) \
             from None
-    return parse_foil({"kind": "candidate", "course_offset_deg": course, "speed_factor": speed}, source)
+    spec = parse_foil({"kind": "candidate", "course_offset_deg": course, "speed_factor": speed}, source)
+    assert spec is not None  # a dict always gives a spec
+    return spec
 
 
 @dataclass(frozen=True, slots=True)

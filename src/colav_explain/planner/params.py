@@ -116,7 +116,8 @@ class SbmpcParams:
     def replace(self, overrides: dict[str, Any], source: str = "<params>") -> SbmpcParams:
         """A copy with fields overridden by name; unknown names and wrong types raise ``ScenarioError``."""
         names = {f.name: f for f in fields(self)}
-        problems, clean = [], {}
+        problems: list[Problem] = []
+        clean: dict[str, Any] = {}
         for key, value in overrides.items():
             if key not in names:
                 problems.append(Problem(source, f"planner.{key}", "unknown planner parameter; expected one of "

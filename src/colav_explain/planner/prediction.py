@@ -47,14 +47,16 @@ def node_count(step_s: float, sample_s: float, n_samples: int) -> int:
 @lru_cache(maxsize=16)
 def _hermite_basis(step_s: float, sample_s: float, n_samples: int) -> tuple[NDArray[np.int64], Array, Array,
                                                                                 Array, Array, Array]:
-    t = np.arange(n_samples + 1) * sample_s
+    t = np.arange(n_samples + 1, dtype=np.float64) * np.float64(sample_s)
     idx = np.minimum((t / step_s).astype(np.int64), max(node_count(step_s, sample_s, n_samples) - 1, 0))
-    s = t / step_s - idx
+    s: Array = np.asarray(t / step_s - idx, dtype=np.float64)
     s2, s3 = s * s, s * s * s
-    basis = (idx, 2 * s3 - 3 * s2 + 1, (s3 - 2 * s2 + s) * step_s, -2 * s3 + 3 * s2, (s3 - s2) * step_s, s)
-    for a in basis:
+    weights: tuple[Array, ...] = (2 * s3 - 3 * s2 + 1, (s3 - 2 * s2 + s) * step_s, -2 * s3 + 3 * s2,
+                                   (s3 - s2) * step_s, s)
+    for a in (idx, *weights):
         a.setflags(write=False)
-    return basis
+    h00, h10, h01, h11, frac = weights
+    return idx, h00, h10, h01, h11, frac
 
 
 def predict_own(north_m: float, east_m: float, course_rad: float, speed_mps: float, leg: int,
@@ -106,8 +108,8 @@ def predict_own(north_m: float, east_m: float, course_rad: float, speed_mps: flo
     w = frac[:, None]
     vel_n = (1.0 - w) * nodes_vn[idx] + w * nodes_vn[nxt]
     vel_e = (1.0 - w) * nodes_ve[idx] + w * nodes_ve[nxt]
-    time_s = np.arange(params.n_samples + 1) * params.sample_step_s
-    out = (time_s, pos_n.T.copy(), pos_e.T.copy(), vel_n.T.copy(), vel_e.T.copy(), return_time)
+    time_s: Array = np.asarray(np.arange(params.n_samples + 1) * params.sample_step_s, dtype=np.float64)
+    out: tuple[Array, ...] = (time_s, pos_n.T.copy(), pos_e.T.copy(), vel_n.T.copy(), vel_e.T.copy(), return_time)
     for a in out:
         a.setflags(write=False)
     return OwnPrediction(*out)

@@ -16,6 +16,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from colav_explain.planner import cost as costs
+from colav_explain.planner.cost import Measures
 from colav_explain.planner.encounter import Encounter, classify
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.prediction import OwnPrediction, predict_own, predict_targets
@@ -69,7 +70,7 @@ class PlanResult:
     encounter: Encounter
     safe_distance_m: Array
     """(n_targets,) d_safe,i."""
-    measures: costs.Measures
+    measures: Measures
     prediction: OwnPrediction
     targets_north_m: Array
     """(n_targets, n_samples + 1) straight-line target predictions."""

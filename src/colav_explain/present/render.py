@@ -223,7 +223,7 @@ def _wrap(draw: ImageDraw.ImageDraw, text: str, font: Any, width: float) -> list
 def _role_label(entry: Doc) -> str:
     if entry["role"] == "alternative":
         return f"Alternative ({LABELS.get(entry['characteristic'], entry['characteristic'])})"
-    return ROLE_NAMES.get(entry["role"], entry["role"])
+    return str(ROLE_NAMES.get(entry["role"], entry["role"]))
 
 
 def _draw_panel(image: Image.Image, x0: int, explanation: Doc, t: float, c: Doc) -> None:

@@ -84,7 +84,7 @@ def _key_path(loc: tuple[int | str, ...]) -> str:
     return out
 
 
-def _describe(err: dict[str, Any]) -> str:
+def _describe(err: Any) -> str:
     kind = err["type"]
     if kind == "extra_forbidden":
         return "unknown key (not part of the scenario format)"
