@@ -46,7 +46,7 @@ def run_metrics(run: RunRecord) -> RunMetrics:
         j = int(np.argmin(d))
         contact = 0.5 * (own_length + run.scenario.targets[i].length_m)
         per_target.append(TargetMetrics(target_id, float(d[j]), float(run.times_s[j]), bool(d[j] < contact)))
-    first = next((p for p in run.plans if p.chosen_index != p.nominal_index), None)
+    first = next((p for p in run.plans if p.maneuvers), None)
     return RunMetrics(tuple(per_target), first.time_s if first else None,
                       first.chosen_course_offset_rad if first else None,
                       first.chosen_speed_factor if first else None)

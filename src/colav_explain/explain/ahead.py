@@ -12,8 +12,7 @@ from dataclasses import dataclass
 
 from colav_explain.errors import Problem, RequestError
 from colav_explain.pipeline import RunRecord, simulate
-from colav_explain.planner.sbmpc import PlanResult, plan
-from colav_explain.sim.world import observe
+from colav_explain.planner.sbmpc import PlanResult
 
 DEFAULT_LIMIT_S = 120.0
 """How far ahead the search looks by default (the predicted states are less reliable beyond)."""
@@ -39,10 +38,6 @@ class DecisionPoint:
         return self.plan.time_s - self.requested_at_s
 
 
-def _is_maneuver(result: PlanResult) -> bool:
-    return result.chosen_index != result.nominal_index
-
-
 def check_time(run: RunRecord, at_time_s: float) -> None:
     """Raise a RequestError unless ``at_time_s`` lies within the run."""
     end = float(run.times_s[-1])
@@ -56,10 +51,10 @@ def look_ahead(run: RunRecord, at_time_s: float = 0.0, limit_s: float = DEFAULT_
     check_time(run, at_time_s)
     if not limit_s > 0:
         raise RequestError(Problem("<request>", "limit_s", f"expected a positive time limit, got {limit_s!r}"))
-    start = run.states[run.plan_index_at(at_time_s)]
+    index = run.plan_index_at(at_time_s)
+    start = run.states[index]
     _, found = simulate(start, run.params, run.scenario.time_step_s, start.world.time_s + limit_s,
-                        stop=_is_maneuver, skip_inactive=True)
+                        stop=lambda result: result.maneuvers, skip_inactive=True)
     if found is not None:
         return DecisionPoint(at_time_s, found, True)
-    current = plan(observe(start.world), start.memory, run.params)
-    return DecisionPoint(at_time_s, current, False)
+    return DecisionPoint(at_time_s, run.plans[index], False)  # the plan in force at t0, as the run made it

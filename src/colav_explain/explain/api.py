@@ -164,7 +164,7 @@ def explain_plan(plan: PlanResult, foils: list[tuple[str, FoilSpec]], scenario_i
                  limit_s: float = DEFAULT_LIMIT_S) -> Explanation:
     """Explain a plan's chosen candidate against ``(role, spec)`` foils."""
     fact = plan.chosen_index
-    point = point or DecisionPoint(plan.time_s, plan, plan.chosen_index != plan.nominal_index)
+    point = point or DecisionPoint(plan.time_s, plan, plan.maneuvers)
     entries, missing = [], []
     for role, spec in foils:
         choice = select(plan, spec, fact)

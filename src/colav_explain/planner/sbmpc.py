@@ -96,6 +96,11 @@ class PlanResult:
         return float(self.speed_factors[self.chosen_index])
 
     @property
+    def maneuvers(self) -> bool:
+        """True when the chosen candidate adds an offset to the autopilot references (the event trigger)."""
+        return self.chosen_index != self.nominal_index
+
+    @property
     def n_candidates(self) -> int:
         """Number of candidates."""
         return int(self.course_offsets_rad.shape[0])
@@ -120,12 +125,17 @@ def _choose(total: Array, offsets: Array, factors: Array) -> int:
     return int(order[0])
 
 
-def _encounter(observation: Observation, params: SbmpcParams,
+def _distances(observation: Observation, params: SbmpcParams) -> tuple[Array, Array]:
+    """Hull-contact distance (L_own + L_i) / 2 and safety distance d_safe,i per target (m)."""
+    contact = readonly(0.5 * (observation.own.model.length_m + observation.targets.length_m))
+    return contact, readonly(params.d_safe_m + contact)
+
+
+def _encounter(observation: Observation, params: SbmpcParams, safe: Array,
                memory: PlannerMemory | None = None) -> tuple[Encounter, NDArray[np.bool_]]:
     own, tg = observation.own, observation.targets
     encounter = classify(own.north_m, own.east_m, own.course_rad, own.speed_mps, tg.north_m, tg.east_m,
                          tg.course_rad, tg.speed_mps, params)
-    safe = params.d_safe_m + 0.5 * (own.model.length_m + tg.length_m)
     passed = (encounter.tcpa_s <= 0.0) & (encounter.range_m > safe)
     relevant = readonly((encounter.range_m < params.d_init_m) & ~passed, bool)
     held = dict(memory.situations) if memory is not None else {}
@@ -143,17 +153,16 @@ def is_active(observation: Observation, params: SbmpcParams) -> bool:
 
     An inactive plan chooses the nominal candidate.
     """
-    return bool(_encounter(observation, params)[1].any())
+    return bool(_encounter(observation, params, _distances(observation, params)[1])[1].any())
 
 
 def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -> PlanResult:
     """Evaluate every candidate behaviour and choose the cheapest (see module docstring)."""
     own, tg = observation.own, observation.targets
-    encounter, relevant = _encounter(observation, params, memory)
+    contact, safe = _distances(observation, params)
+    encounter, relevant = _encounter(observation, params, safe, memory)
     active = bool(relevant.any())
     memory_in = memory if active else NOMINAL_MEMORY
-    contact = readonly(0.5 * (own.model.length_m + tg.length_m))
-    safe = readonly(params.d_safe_m + contact)
     vn, ve = tg.velocity()
     offsets, factors = candidate_grid(params)
     course_ref, leg_array = guide(own.route, own.north_m, own.east_m, own.leg_index)

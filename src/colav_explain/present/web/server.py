@@ -14,7 +14,6 @@ import threading
 from pathlib import Path
 from typing import Annotated, Any
 
-import numpy as np
 import uvicorn
 from fastapi import FastAPI, Query, Request
 from fastapi import Path as PathParam
@@ -53,15 +52,8 @@ ScenarioPath = Annotated[str, PathParam(pattern=SCENARIO_ID)]
 SessionPath = Annotated[str, PathParam(pattern=r"^[0-9a-f]{32}$")]
 
 
-def _json_default(value: Any) -> Any:
-    """Numpy scalars that reach a document become plain numbers and booleans."""
-    if isinstance(value, np.generic):
-        return value.item()
-    raise TypeError(f"{type(value).__name__} is not JSON serialisable")
-
-
 def _json(document: Any, status_code: int = 200) -> Response:
-    body = json.dumps(document, separators=(",", ":"), allow_nan=False, default=_json_default)
+    body = json.dumps(document, separators=(",", ":"), allow_nan=False)
     return Response(body, status_code=status_code, media_type="application/json")
 
 
