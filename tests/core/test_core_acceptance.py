@@ -62,7 +62,7 @@ def test_no_port_turn_while_standing_on_for_a_port_side_crosser(run_by_id, scena
     bad = []
     for p in run.plans:
         e = p.encounter
-        port_crosser = (e.situation == enc.CROSSING_STAND_ON) & p.relevant & (e.relative_bearing_rad < 0.0)
+        port_crosser = (e.situation == enc.CROSSING_STAND_ON) & p.assessed & (e.relative_bearing_rad < 0.0)
         if port_crosser.any() and p.chosen_course_offset_rad < 0.0:
             bad.append((p.time_s, round(math.degrees(p.chosen_course_offset_rad))))
     assert not bad, f"{scenario_id}: {len(bad)} port turns with a port-side crosser, first (t, χ°): {bad[:5]}"

@@ -30,7 +30,7 @@ def assert_same_plan(a, b):
     assert np.array_equal(a.total_cost, b.total_cost)
     assert np.array_equal(a.course_offsets_rad, b.course_offsets_rad)
     assert np.array_equal(a.speed_factors, b.speed_factors)
-    assert np.array_equal(a.relevant, b.relevant)
+    assert np.array_equal(a.assessed, b.assessed)
     for f in dataclasses.fields(a.measures):
         assert np.array_equal(getattr(a.measures, f.name), getattr(b.measures, f.name), equal_nan=True), f.name
     for f in dataclasses.fields(a.prediction):
@@ -112,7 +112,7 @@ INACTIVE = {
 def test_inactive_plan_chooses_nominal_with_zero_hazard(observation_of, targets, memory):
     p = plan(observation_of((0.0, 0.0, 0.0, 8.0), targets), memory, PARAMS)
     assert not p.active
-    assert not p.relevant.any()
+    assert not p.assessed.any()
     assert p.chosen_index == p.nominal_index
     assert p.chosen_course_offset_rad == 0.0 and p.chosen_speed_factor == 1.0
     for name in ("collision", "colregs", "transition"):
@@ -127,5 +127,5 @@ def test_target_within_d_init_and_closing_activates(observation_of):
     d = PARAMS.d_init_m
     near = plan(observation_of((0.0, 0.0, 0.0, 8.0), [("TS1", d - 50.0, 30.0, 180.0, 8.0)]), NOMINAL_MEMORY, PARAMS)
     far = plan(observation_of((0.0, 0.0, 0.0, 8.0), [("TS1", d + 50.0, 30.0, 180.0, 8.0)]), NOMINAL_MEMORY, PARAMS)
-    assert near.active and near.relevant.tolist() == [True]
+    assert near.active and near.assessed.tolist() == [True]
     assert not far.active

@@ -85,7 +85,7 @@ class Contrast:
 
 def _target_with_largest(values: np.ndarray, plan: PlanResult) -> int:
     order = np.argsort(-values, kind="stable")
-    relevant = [int(i) for i in order if plan.relevant[i]]
+    relevant = [int(i) for i in order if plan.assessed[i]]
     return relevant[0] if relevant else int(order[0])
 
 
@@ -165,7 +165,7 @@ def _feasibility(plan: PlanResult, j: int) -> Feasibility:
     lengths = plan.observation.targets.length_m
     collisions, unsafe, violations = [], [], []
     for i, tid in enumerate(ids):
-        if not plan.relevant[i]:
+        if not plan.assessed[i]:
             continue
         cpa = float(m.cpa_m[j, i])
         if cpa < 0.5 * (own_len + lengths[i]):

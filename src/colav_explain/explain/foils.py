@@ -186,7 +186,7 @@ def suggested_characteristic(plan: PlanResult, fact: int) -> str:
     overtaken: a starboard turn. Falls back through the other characteristics if no candidate meets it.
     """
     m = plan.measures
-    urgent = [i for i in np.argsort(m.tcpa_s[fact], kind="stable") if plan.relevant[i]]
+    urgent = [i for i in np.argsort(m.tcpa_s[fact], kind="stable") if plan.assessed[i]]
     first = _SUGGESTED.get(int(plan.encounter.situation[urgent[0]])) if urgent else None
     chi, u = plan.course_offsets_rad, plan.speed_factors
     for name in ((first,) if first else ()) + _FALLBACK:

@@ -30,6 +30,10 @@ RULES = (0, 14, 13, 13, 15, 17)
 """COLREG rule that governs the own ship in each situation (0: none)."""
 ROLES = ("none", "give-way", "give-way", "stand-on", "give-way", "stand-on")
 """Own ship's role in each situation (in a head-on both ships give way)."""
+STAND_ON_STAGES = ("none", "17(a)(i)", "17(a)(ii)", "17(b)")
+"""Rule 17 stage of a stand-on own ship per target; index = stage code."""
+STAND_ON_NONE, STAND_ON_KEEP, STAND_ON_MAY_ACT, STAND_ON_MUST_ACT = range(4)
+"""Not stand-on; keep course and speed (17(a)(i)); may act alone (17(a)(ii)); must act (17(b))."""
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -72,3 +76,21 @@ def classify(own_north_m: float, own_east_m: float, own_course_rad: float, own_s
     situation = np.where((np.abs(rel) > abaft) & (speed_mps > own_speed_mps), OVERTAKEN, situation)
     situation = np.where(moving & closing, situation, NONE).astype(np.int64)
     return Encounter(situation, rng, brg, rel, aspect, cpa, tcpa)
+
+
+def stand_on_stage(situation: NDArray[np.int64], cpa_m: NDArray[np.float64], tcpa_s: NDArray[np.float64],
+                   safe_distance_m: NDArray[np.float64], params: SbmpcParams) -> NDArray[np.int64]:
+    """Rule 17 stage per target for a stand-on own ship (crossing stand-on or overtaken).
+
+    From the straight-line CPA/TCPA: while the CPA is clear of d_safe,i, or TCPA exceeds
+    ``stand_on_may_act_tcpa_s``, keep course and speed (17(a)(i)); once the give-way vessel has not acted by
+    then, the own ship may act alone (17(a)(ii)); below ``stand_on_must_act_tcpa_s`` it must act (17(b)).
+    """
+    stand_on = (situation == CROSSING_STAND_ON) | (situation == OVERTAKEN)
+    risk = cpa_m < safe_distance_m
+    stage = np.where(stand_on, STAND_ON_KEEP, STAND_ON_NONE)
+    stage = np.where(stand_on & risk & (tcpa_s <= params.stand_on_may_act_tcpa_s), STAND_ON_MAY_ACT, stage)
+    stage = np.where(stand_on & risk & (tcpa_s <= params.stand_on_must_act_tcpa_s), STAND_ON_MUST_ACT, stage)
+    out = stage.astype(np.int64)
+    out.setflags(write=False)
+    return out

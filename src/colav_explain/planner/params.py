@@ -71,11 +71,16 @@ class SbmpcParams:
     """A target this close to right ahead (or astern) is on neither side for the transitional cost."""
     moving_speed_mps: float = 0.25
     """Below this a ship counts as stationary (no head-on, crossing or overtaking)."""
+    stand_on_may_act_tcpa_s: float = 120.0
+    """Rule 17(a)(ii): a stand-on own ship may act alone once the straight-line TCPA is this short."""
+    stand_on_must_act_tcpa_s: float = 60.0
+    """Rule 17(b): below this straight-line TCPA the stand-on own ship must act."""
 
     def __post_init__(self) -> None:
         problems = []
         positive = ("period_s", "horizon_s", "sample_step_s", "prediction_step_s", "d_init_m", "d_close_m",
-                    "d_safe_m", "head_on_angle_rad", "overtaking_angle_rad", "q_exponent", "side_deadband_rad")
+                    "d_safe_m", "head_on_angle_rad", "overtaking_angle_rad", "q_exponent", "side_deadband_rad",
+                    "stand_on_may_act_tcpa_s", "stand_on_must_act_tcpa_s")
         for name in positive:
             value = getattr(self, name)
             if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):

@@ -36,7 +36,8 @@ def situation_dict(plan: PlanResult, i: int) -> dict[str, Any]:
     return {
         "target_id": plan.observation.targets.ids[i],
         "situation": enc.SITUATIONS[code], "rule": enc.RULES[code] or None, "role": enc.ROLES[code],
-        "relevant": bool(plan.relevant[i]),
+        "assessed": bool(plan.assessed[i]), "hazard_only": bool(plan.hazard_only[i]),
+        "stand_on_stage": enc.STAND_ON_STAGES[int(plan.stand_on_stage[i])],
         "range_m": round(float(e.range_m[i]), 1), "bearing_deg": round(course_deg_0_360(float(e.bearing_rad[i])), 1),
         "relative_bearing_deg": round(deg(float(e.relative_bearing_rad[i])), 1),
         "cpa_m": round(float(e.cpa_m[i]), 1), "tcpa_s": round(float(e.tcpa_s[i]), 1),

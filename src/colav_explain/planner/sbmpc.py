@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 
 from colav_explain.planner import cost as costs
 from colav_explain.planner.cost import Measures
-from colav_explain.planner.encounter import Encounter, classify
+from colav_explain.planner.encounter import Encounter, classify, stand_on_stage
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.prediction import OwnPrediction, predict_own, predict_targets
 from colav_explain.sim.guidance import guide
@@ -50,8 +50,12 @@ class PlanResult:
     params: SbmpcParams
     active: bool
     """False when no target is relevant: the memory is reset and the nominal candidate is chosen."""
-    relevant: NDArray[np.bool_]
-    """(n_targets,) targets within d_init and not yet passed."""
+    assessed: NDArray[np.bool_]
+    """(n_targets,) COLREG-assessed targets: within d_init and not yet passed."""
+    hazard_only: NDArray[np.bool_]
+    """(n_targets,) targets not COLREG-assessed that some candidate's prediction brings inside d_safe,i."""
+    stand_on_stage: NDArray[np.int64]
+    """(n_targets,) Rule 17 stage code per target (``encounter.STAND_ON_STAGES``; 0 when not stand-on)."""
     course_ref_rad: float
     """Autopilot (LOS) course reference at the planning time."""
     speed_ref_mps: float
@@ -193,9 +197,12 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     nominal = int(np.flatnonzero((offsets == 0.0) & (factors == 1.0))[0])
     held = tuple((tid, int(code)) for tid, code, rel in zip(tg.ids, encounter.situation, relevant, strict=True)
                  if rel and code)
+    hazard_only = readonly(~relevant & (m.cpa_m < safe[None, :]).any(axis=0), bool)
+    stage = stand_on_stage(np.where(relevant, encounter.situation, 0), encounter.cpa_m, encounter.tcpa_s, safe, params)
     memory_out = PlannerMemory(float(offsets[chosen]), float(factors[chosen]), held)
     return PlanResult(
-        observation=observation, params=params, active=active, relevant=relevant,
+        observation=observation, params=params, active=active, assessed=relevant, hazard_only=hazard_only,
+        stand_on_stage=stage,
         course_ref_rad=float(course_ref),
         speed_ref_mps=own.route.speed_mps, course_offsets_rad=offsets, speed_factors=factors, costs=terms,
         total_cost=total, chosen_index=chosen, nominal_index=nominal, encounter=encounter, safe_distance_m=safe,

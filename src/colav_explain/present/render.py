@@ -183,7 +183,7 @@ def _draw_world(chart: Chart, doc: Doc, plan: Doc, lines: list[tuple[str, Doc]],
     order = ("nominal", "requested", "alternative", "fact")
     for role, entry in sorted(lines, key=lambda x: order.index(x[0])):
         chart.track(entry["trajectory"], role)
-    relevant = {s["target_id"] for s in plan["situations"] if s["relevant"]}
+    relevant = {s["target_id"] for s in plan["situations"] if s["assessed"]}
     times = plan["prediction_time_s"]
     for role, entry in lines:
         for m in entry["measures"]["targets"]:

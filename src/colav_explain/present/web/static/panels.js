@@ -190,7 +190,7 @@ export class TargetTable {
       const flag = isDanger ? `<span class="danger-flag" title="dangerous: CPA and TCPA below the limits" data-testid="danger-${escapeHtml(s.target_id)}">⚠</span>${acked.has(s.target_id) ? "" : `<button class="ack" data-ack="${escapeHtml(s.target_id)}" data-testid="ack-${escapeHtml(s.target_id)}" title="Acknowledge the alarm">ACK</button>`}` : "";
       const rule = s.rule ? ` · R${s.rule} ${s.role}` : "";
       const isSelected = selected === s.target_id;
-      return `<tr data-target="${id}" data-testid="target-row-${id}" tabindex="0" aria-selected="${isSelected}" class="${isDanger ? "danger" : ""}${isSelected ? " selected" : ""}${s.relevant ? "" : " irrelevant"}${shown ? "" : " layers-hidden"}">
+      return `<tr data-target="${id}" data-testid="target-row-${id}" tabindex="0" aria-selected="${isSelected}" class="${isDanger ? "danger" : ""}${isSelected ? " selected" : ""}${s.assessed ? "" : " irrelevant"}${shown ? "" : " layers-hidden"}">
         <td class="toggle-cell">${toggle}</td><td><span class="chip ${targetClass(index)}"></span>${escapeHtml(s.target_id)}${flag}</td><td>${metres(s.range_m)}</td><td>${bearing(s.bearing_deg)}</td>
         <td>${bearing(s.course_deg)}</td><td>${speed(s.speed_mps)}</td><td>${metres(s.cpa_m)}</td><td>${s.tcpa_s < 0 ? "past" : duration(s.tcpa_s)}</td>
         <td>${escapeHtml(s.situation)}${escapeHtml(rule)}</td></tr>`;

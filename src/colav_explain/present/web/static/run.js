@@ -121,7 +121,7 @@ export class RunModel {
       if (plan.nominal_index !== plan.chosen_index) lines.push({ role: "nominal", ...plan.candidates[plan.nominal_index] });
     }
     const times = plan.prediction_time_s;
-    const relevant = new Set(plan.situations.filter((s) => s.relevant).map((s) => s.target_id));
+    const relevant = new Set(plan.situations.filter((s) => s.assessed).map((s) => s.target_id));
     const cpas = [];
     for (const line of lines) {
       for (const m of line.measures.targets) {
