@@ -71,6 +71,14 @@ def _cmd_run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_generate(args: argparse.Namespace) -> int:
+    from colav_explain.scenario.generate import generate, write
+
+    paths = write(generate(args.kind, args.count, args.seed, args.vessel), args.out)
+    print(f"wrote {len(paths)} {args.kind} encounters (seed {args.seed}, {args.vessel}) to {args.out}")
+    return 0
+
+
 def _cmd_bench(args: argparse.Namespace) -> int:
     from colav_explain.bench import run_benchmarks
 
@@ -163,6 +171,15 @@ def build_parser() -> argparse.ArgumentParser:
                    help="PNG: snapshot time (default: the first decision point); GIF: start time (default 0)")
     p.add_argument("--palette", default="dusk", choices=["day", "dusk", "night"])
     p.set_defaults(func=_cmd_render)
+    from colav_explain.scenario.generate import KINDS, VESSELS
+
+    p = sub.add_parser("generate", help="write random collision-course encounters as scenario files")
+    p.add_argument("--kind", required=True, choices=KINDS)
+    p.add_argument("--count", type=int, default=10, metavar="N")
+    p.add_argument("--seed", type=int, default=0, metavar="S")
+    p.add_argument("--vessel", default="telemetron", choices=sorted(VESSELS), help="own-ship model")
+    p.add_argument("--out", required=True, metavar="DIR", help="folder for the scenario files")
+    p.set_defaults(func=_cmd_generate)
     p = sub.add_parser("bench", help="time the planner and a whole trial run")
     p.add_argument("--repeats", type=int, default=50)
     p.set_defaults(func=_cmd_bench)

@@ -13,6 +13,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from colav_explain.errors import Problem, ScenarioError
+from colav_explain.planner.defaults import params_for
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.sbmpc import NOMINAL_MEMORY, PlannerMemory, PlanResult, is_active, plan
 from colav_explain.scenario.model import Scenario
@@ -24,12 +25,12 @@ Array = NDArray[np.float64]
 
 
 def build_params(scenario: Scenario) -> SbmpcParams:
-    """Default planner parameters with the scenario's ``planner`` overrides, checked against the scenario.
+    """Planner defaults for the own ship (``defaults.params_for``) with the scenario's ``planner`` overrides.
 
     Also checks what only the simulation knows (the vessel model id), so that a scenario this accepts runs.
     """
-    get_model(scenario.own_ship.model, scenario.source)
-    params = SbmpcParams().replace(scenario.planner, scenario.source)
+    model = get_model(scenario.own_ship.model, scenario.source)
+    params = params_for(model, scenario.own_ship.route.speed_mps).replace(scenario.planner, scenario.source)
     ratio = params.period_s / scenario.time_step_s
     if abs(ratio - round(ratio)) > 1e-9:
         raise ScenarioError(Problem(scenario.source, "time_step_s",
@@ -97,7 +98,7 @@ def simulate(state: LoopState, params: SbmpcParams, dt_s: float, until_s: float,
     offset, factor = state.course_offset_rad, state.speed_factor
     k = round(world.time_s / dt_s)
     while world.time_s <= until_s + 1e-9:
-        if k % steps_per_plan == 0 and skip_inactive and not is_active(observe(world), params):
+        if k % steps_per_plan == 0 and skip_inactive and not is_active(observe(world), params, memory):
             memory, offset, factor = NOMINAL_MEMORY, 0.0, 1.0
         elif k % steps_per_plan == 0:
             before = LoopState(world, memory, offset, factor)

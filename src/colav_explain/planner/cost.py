@@ -3,16 +3,19 @@
 Cost terms (costs are minimised; every term is ≥ 0):
 
 - ``collision`` f_DO = max_i max_t C_i(t) R_i(t), R = (d_safe,i / d)^q / t^p where d ≤ d_safe,i, else 0;
-  C = K_coll |v_own − v_i|² (Johansen et al. 2016, with d_safe,i in the numerator).
-- ``colregs`` f_CLRG = κ if the candidate violates the rule of any relevant target (head-on: passing
+  C = K_coll max(|v_own − v_i|, U_ref)² (Johansen et al. 2016, with d_safe,i in the numerator; the floor
+  keeps a close pass at a low relative speed, as in overtaking, from looking cheap).
+- ``colregs`` f_CLRG = κ if the candidate violates the rule of any assessed target (head-on: passing
   starboard to starboard or turning to port; crossing give-way: crossing ahead or turning to port;
-  crossing stand-on: turning to port, Rule 17(c)), else 0.
+  stand-on: manoeuvring at all while Rule 17(a)(i) applies, turning to port for a vessel on the port side,
+  Rule 17(c)), else 0.
 - ``transition`` f_Trans = κ_TC if any relevant target triggers a Hagen et al. 2018 transition:
   switching sides while overtaking or being overtaken, a port move in a starboard crossing, a head-on
   target moving from port to starboard.
 - ``speed_deviation`` f_Uref = K_P (1 − P); ``course_deviation`` f_χref = K_χ χ_ca² (side-dependent K_χ).
 - ``speed_change`` f_ΔU = K_ΔP |P − P_last|; ``course_change`` f_Δχ = K_Δχ (χ_ca − χ_last)², K_Δχ by the
-  side of the change.
+  side of the change; while a maneuver is in force, leaving it adds ``switch_cost`` to one of the two
+  (course_change if χ_ca changes, else speed_change): hysteresis against zig-zag (Rules 8 and 16).
 
 The total is the plain sum of the seven terms (linearly additive, as the paper requires). The original
 SB-MPC takes max_i max_t of (C R + κ μ + κ_TC τ) instead; see ``docs/planner.md``.
@@ -36,10 +39,11 @@ COST_NAMES = ("collision", "colregs", "transition", "speed_deviation", "course_d
               "course_change")
 """The seven cost components, in the order they are summed."""
 
-NO_VIOLATION, VIOLATION_STARBOARD_PASSING, VIOLATION_PORT_TURN, VIOLATION_CROSSING_AHEAD, VIOLATION_COLLISION = range(5)
+(NO_VIOLATION, VIOLATION_STARBOARD_PASSING, VIOLATION_PORT_TURN, VIOLATION_CROSSING_AHEAD, VIOLATION_COLLISION,
+ VIOLATION_STAND_ON_ACTION) = range(6)
 VIOLATIONS = ("none", "a starboard-to-starboard passing", "a turn to port", "crossing ahead",
-              "standing on into a collision")
-"""Why a candidate violates a target's rule; index = violation code."""
+              "standing on into a collision", "manoeuvring while the stand-on vessel")
+"""Why a candidate violates a target's rule; index = violation code (new codes are appended)."""
 NO_TRANSITION, TRANSITION_SIDE_SWITCH, TRANSITION_PORT_MOVE, TRANSITION_PORT_TO_STARBOARD = range(4)
 TRANSITIONS = ("none", "switching sides while overtaking", "port move in a starboard crossing",
                "head-on target moving from port to starboard")
@@ -78,11 +82,17 @@ def measure(pred: OwnPrediction, targets_north_m: Array, targets_east_m: Array, 
             targets_ve_mps: Array, targets_course_rad: Array, safe_distance_m: Array, contact_m: Array,
             relevant: NDArray[np.bool_],
             encounter: enc.Encounter, own_course_rad: float, course_offsets_rad: Array,
-            params: SbmpcParams) -> Measures:
+            params: SbmpcParams, assessed: NDArray[np.bool_], stand_on_stage: NDArray[np.int64],
+            maneuvering: NDArray[np.bool_], speed_ref_mps: float = 0.0) -> Measures:
     """Evaluate CPA, passing geometry, hazard, violations and transitions for every candidate × target.
 
-    ``contact_m`` is the CPA below which the hulls touch ((L_own + L_i) / 2).
+    ``contact_m`` is the CPA below which the hulls touch ((L_own + L_i) / 2). ``relevant`` masks the targets
+    counted in the hazard (every target); ``assessed`` the COLREG-assessed ones, whose violations and
+    transitions are judged for every candidate whatever its own CPA; ``stand_on_stage`` is the Rule 17 stage
+    per target and ``maneuvering`` (k,) marks the candidates that change the offsets in force.
+    ``speed_ref_mps`` is the floor of the relative speed in C (the autopilot's speed reference).
     """
+    own_speed2 = float(speed_ref_mps) ** 2
     tn, te = targets_north_m, targets_east_m                                    # (i, j)
     dn = tn[None, :, :] - pred.north_m[:, None, :]                              # (k, i, j)
     de = te[None, :, :] - pred.east_m[:, None, :]
@@ -102,7 +112,8 @@ def measure(pred: OwnPrediction, targets_north_m: Array, targets_east_m: Array, 
         rel_ve = pred.velocity_east_mps[k, j] - targets_ve_mps[i]
         ratio = safe2[0, i, 0] / np.maximum(d2[k, i, j], 1.0)
         risk = ratio ** (0.5 * params.q_exponent) / pred.time_s[j] ** params.p_exponent
-        hazard_kij[k, i, j] = params.k_coll * (rel_vn * rel_vn + rel_ve * rel_ve) * risk
+        # C = K_coll max(|v_rel|, U_ref)²: a close pass at a low relative speed (overtaking) is no safer
+        hazard_kij[k, i, j] = params.k_coll * np.maximum(rel_vn * rel_vn + rel_ve * rel_ve, own_speed2) * risk
     j_haz = np.argmax(hazard_kij, axis=2)
     hazard = hazard_kij[k_idx, i_idx, j_haz]
     hazard_time = np.where(hazard > 0.0, pred.time_s[j_haz], np.nan)
@@ -115,9 +126,9 @@ def measure(pred: OwnPrediction, targets_north_m: Array, targets_east_m: Array, 
     t_course = targets_course_rad[None, :]
     crosses_ahead = (-rel_n * np.cos(t_course) - rel_e * np.sin(t_course)) > 0.0
     aspect_cpa = wrap_to_pi(np.arctan2(-rel_e, -rel_n) - t_course)
-    # COLREG violation and transitions, counted for relevant targets passing within d_close
+    # COLREG violation and transitions, judged for every assessed target (not gated by the candidate's own CPA)
     sit = encounter.situation[None, :]
-    close = relevant[None, :] & (cpa < params.d_close_m)
+    close = np.broadcast_to(assessed[None, :], cpa.shape)
     port_turn = (course_offsets_rad < 0.0)[:, None]
     violation = np.full(cpa.shape, NO_VIOLATION, dtype=np.int64)
     head_on, give_way = sit == enc.HEAD_ON, sit == enc.CROSSING_GIVE_WAY
@@ -125,7 +136,13 @@ def measure(pred: OwnPrediction, targets_north_m: Array, targets_east_m: Array, 
     violation = np.where(head_on & (side > 0), VIOLATION_STARBOARD_PASSING, violation)
     violation = np.where(give_way & port_turn, VIOLATION_PORT_TURN, violation)
     violation = np.where(give_way & crosses_ahead, VIOLATION_CROSSING_AHEAD, violation)
-    violation = np.where((sit == enc.CROSSING_STAND_ON) & port_turn, VIOLATION_PORT_TURN, violation)
+    # Rule 17: keep course and speed at 17(a)(i); never to port for a vessel on the port side (17(c)), also
+    # when overtaken by a vessel on the port side
+    port_side = (encounter.relative_bearing_rad < 0.0)[None, :]
+    stand_on = (sit == enc.CROSSING_STAND_ON) | ((sit == enc.OVERTAKEN) & port_side)
+    violation = np.where(stand_on & port_turn, VIOLATION_PORT_TURN, violation)
+    keep = (stand_on_stage == enc.STAND_ON_KEEP)[None, :]
+    violation = np.where(keep & maneuvering[:, None], VIOLATION_STAND_ON_ACTION, violation)
     # on a collision course the passing side and "ahead" are undefined: not keeping clear is the violation
     colliding = cpa < contact_m[None, :]
     violation = np.where((head_on | give_way) & colliding, VIOLATION_COLLISION, violation)
@@ -144,21 +161,23 @@ def measure(pred: OwnPrediction, targets_north_m: Array, targets_east_m: Array, 
     transition = np.where(give_way & start_starboard & (side > 0) & port_turn, TRANSITION_PORT_MOVE, transition)
     transition = np.where(head_on & ~start_starboard & sided & (side > 0), TRANSITION_PORT_TO_STARBOARD, transition)
     transition = np.where(close & ~colliding, transition, NO_TRANSITION)
+    # standing on at 17(a)(i) is the rule: the give-way vessel's track, not the own ship, decides the side
+    transition = np.where(keep & ~maneuvering[:, None], NO_TRANSITION, transition)
     return Measures(*_readonly(cpa, tcpa, side, crosses_ahead, violation, transition, hazard, hazard_time))
 
 
 def collision_cost(m: Measures) -> Array:
-    """f_DO: the largest C·R over relevant targets and samples."""
+    """f_DO: the largest C·R over targets and samples."""
     return m.hazard.max(axis=1, initial=0.0)
 
 
 def colregs_cost(m: Measures, params: SbmpcParams) -> Array:
-    """f_CLRG = κ when the candidate violates any relevant target's COLREG rule."""
+    """f_CLRG = κ when the candidate violates any assessed target's COLREG rule."""
     return params.kappa * (m.violation != NO_VIOLATION).any(axis=1)
 
 
 def transition_cost(m: Measures, params: SbmpcParams) -> Array:
-    """f_Trans = κ_TC when the candidate triggers any Hagen-2018 transition."""
+    """f_Trans = κ_TC when the candidate triggers any Hagen-2018 transition (assessed targets)."""
     return params.kappa_tc * (m.transition != NO_TRANSITION).any(axis=1)
 
 
@@ -173,13 +192,24 @@ def course_deviation_cost(course_offsets_rad: Array, params: SbmpcParams) -> Arr
     return weight * course_offsets_rad**2
 
 
-def speed_change_cost(speed_factors: Array, last_speed_factor: float, params: SbmpcParams) -> Array:
-    """f_ΔU = K_ΔP |P − P_last|."""
-    return params.k_dp * np.abs(speed_factors - last_speed_factor)
+def speed_change_cost(speed_factors: Array, last_speed_factor: float, params: SbmpcParams,
+                      course_offsets_rad: Array | None = None, last_course_offset_rad: float = 0.0,
+                      switch_cost: float = 0.0) -> Array:
+    """f_ΔU = K_ΔP |P − P_last|, plus ``switch_cost`` when only the speed factor leaves the maneuver in force."""
+    cost = params.k_dp * np.abs(speed_factors - last_speed_factor)
+    if switch_cost and course_offsets_rad is not None:
+        switch = (speed_factors != last_speed_factor) & (course_offsets_rad == last_course_offset_rad)
+        cost = cost + switch_cost * switch
+    return cost
 
 
-def course_change_cost(course_offsets_rad: Array, last_course_offset_rad: float, params: SbmpcParams) -> Array:
-    """f_Δχ = K_Δχ (χ_ca − χ_last)², K_Δχ for a change to starboard or to port."""
+def course_change_cost(course_offsets_rad: Array, last_course_offset_rad: float, params: SbmpcParams,
+                       switch_cost: float = 0.0) -> Array:
+    """f_Δχ = K_Δχ (χ_ca − χ_last)², K_Δχ for a change to starboard or to port, plus the switching cost.
+
+    While a maneuver is in force the planner passes ``switch_cost`` > 0: every candidate with another course
+    offset pays it (Rules 8 and 16: hold one substantial action unless another is markedly better).
+    """
     change = course_offsets_rad - last_course_offset_rad
     weight = np.where(change >= 0.0, params.k_dchi_starboard, params.k_dchi_port)
-    return weight * change**2
+    return weight * change**2 + switch_cost * (course_offsets_rad != last_course_offset_rad)

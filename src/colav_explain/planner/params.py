@@ -35,12 +35,17 @@ class SbmpcParams:
     """Cost sampling step Δt (T / Δt = 600 samples)."""
     prediction_step_s: float = 5.0
     """Integration step of the own-ship rollouts (RK4, LOS in the loop); sampled by cubic Hermite."""
-    d_init_m: float = 1500.0
-    """A target closer than this, and not yet passed, activates the planner (PSB-MPC's d_do_relevant)."""
-    d_close_m: float = 1000.0
-    """COLREG and transitional terms count only for CPAs closer than this."""
+    d_init_m: float = 7200.0
+    """COLREG assessment range: a target farther than this is not COLREG-assessed (it may still be a hazard)."""
+    d_close_m: float = 300.0
+    """Rule 7 risk of collision: the straight-line track entering d_close,i = d_safe,i + d_close − d_safe."""
     d_safe_m: float = 150.0
-    """Safety distance between hull ends; d_safe,i = d_safe + (L_own + L_i) / 2."""
+    """Safety distance between hull ends; d_safe,i = max(d_safe, target_domain_lengths L_i) + (L_own + L_i) / 2."""
+    target_domain_lengths: float = 1.6
+    """A target's own domain abeam, in its lengths (Fujii and Tanaka 1971: 1.6 L); raises d_safe,i for big ships."""
+    risk_time_s: float = 300.0
+    """Rule 7 risk of collision: a target is COLREG-assessed once its straight-line track enters d_close,i
+    within this time."""
     k_coll: float = 0.5
     """K_coll in C = K_coll |v_own − v_i|² (Hagen 2016: 0.5)."""
     p_exponent: float = 0.5
@@ -71,22 +76,30 @@ class SbmpcParams:
     """A target this close to right ahead (or astern) is on neither side for the transitional cost."""
     moving_speed_mps: float = 0.25
     """Below this a ship counts as stationary (no head-on, crossing or overtaking)."""
-    stand_on_may_act_tcpa_s: float = 120.0
+    stand_on_may_act_tcpa_s: float = 90.0
     """Rule 17(a)(ii): a stand-on own ship may act alone once the straight-line TCPA is this short."""
-    stand_on_must_act_tcpa_s: float = 60.0
+    stand_on_must_act_tcpa_s: float = 45.0
     """Rule 17(b): below this straight-line TCPA the stand-on own ship must act."""
+    switch_cost: float = 2.0
+    """Rules 8 and 16: added to the change terms of any candidate other than the maneuver in force (hysteresis)."""
+    hold_s: float = 15.0
+    """Within this time of the last change of maneuver, leaving the one in force costs ``recent_switch_cost``."""
+    recent_switch_cost: float = 10.0
+    """The switching cost within ``hold_s`` of the last change (no alteration hard on the heels of another)."""
 
     def __post_init__(self) -> None:
         problems = []
         positive = ("period_s", "horizon_s", "sample_step_s", "prediction_step_s", "d_init_m", "d_close_m",
                     "d_safe_m", "head_on_angle_rad", "overtaking_angle_rad", "q_exponent", "side_deadband_rad",
-                    "stand_on_may_act_tcpa_s", "stand_on_must_act_tcpa_s")
+                    "stand_on_may_act_tcpa_s", "stand_on_must_act_tcpa_s", "risk_time_s")
         for name in positive:
             value = getattr(self, name)
             if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
                 problems.append((name, f"expected a positive finite number, got {value!r}"))
         for name in ("k_coll", "p_exponent", "kappa", "kappa_tc", "k_p", "k_chi_starboard", "k_chi_port",
-                     "k_dp", "k_dchi_starboard", "k_dchi_port", "moving_speed_mps"):
+                     "k_dp", "k_dchi_starboard", "k_dchi_port", "moving_speed_mps", "switch_cost", "hold_s",
+                     "recent_switch_cost",
+                     "target_domain_lengths"):
             value = getattr(self, name)
             if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
                 problems.append((name, f"expected a non-negative finite number, got {value!r}"))

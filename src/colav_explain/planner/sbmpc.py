@@ -10,6 +10,7 @@ and goes out in the result; parameters are never written to.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -17,6 +18,7 @@ from numpy.typing import NDArray
 
 from colav_explain.planner import cost as costs
 from colav_explain.planner.cost import Measures
+from colav_explain.planner import encounter as enc
 from colav_explain.planner.encounter import Encounter, classify, stand_on_stage
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.prediction import OwnPrediction, predict_own, predict_targets
@@ -33,9 +35,14 @@ class PlannerMemory:
     course_offset_rad: float = 0.0
     speed_factor: float = 1.0
     situations: tuple[tuple[str, int], ...] = ()
-    """(target id, situation code) of every relevant target: a situation, once classified, holds until
+    """(target id, situation code) of every assessed target: a situation, once classified, holds until
     the target is passed and clear (Rule 13(d) for overtaking; it also keeps give-way and stand-on roles
     from flickering when the range briefly opens during a maneuver)."""
+    stand_on: tuple[tuple[str, int], ...] = ()
+    """(target id, Rule 17 stage) of every assessed target past 17(a)(i): once the own ship may or must act,
+    it does not go back to keeping course and speed because its own action opened the straight-line CPA."""
+    changed_at_s: float = -math.inf
+    """Time of the last change of the chosen offsets (the hold time of the switching cost runs from it)."""
 
 
 NOMINAL_MEMORY = PlannerMemory()
@@ -49,11 +56,14 @@ class PlanResult:
     observation: Observation
     params: SbmpcParams
     active: bool
-    """False when no target is relevant: the memory is reset and the nominal candidate is chosen."""
+    """False when no target is assessed or a hazard and the last change of maneuver is ``hold_s`` old: the memory
+    is reset and the nominal candidate is chosen."""
     assessed: NDArray[np.bool_]
-    """(n_targets,) COLREG-assessed targets: within d_init and not yet passed."""
+    """(n_targets,) COLREG-assessed targets: a Rule 7 risk of collision (straight-line CPA clearance under
+    d_close within risk_tcpa_s) or held from an earlier plan, within d_init and not yet passed."""
     hazard_only: NDArray[np.bool_]
-    """(n_targets,) targets not COLREG-assessed that some candidate's prediction brings inside d_safe,i."""
+    """(n_targets,) targets not COLREG-assessed that some candidate's prediction brings inside d_safe,i:
+    counted in the collision term only."""
     stand_on_stage: NDArray[np.int64]
     """(n_targets,) Rule 17 stage code per target (``encounter.STAND_ON_STAGES``; 0 when not stand-on)."""
     course_ref_rad: float
@@ -130,63 +140,160 @@ def _choose(total: Array, offsets: Array, factors: Array) -> int:
 
 
 def _distances(observation: Observation, params: SbmpcParams) -> tuple[Array, Array]:
-    """Hull-contact distance (L_own + L_i) / 2 and safety distance d_safe,i per target (m)."""
-    contact = readonly(0.5 * (observation.own.model.length_m + observation.targets.length_m))
-    return contact, readonly(params.d_safe_m + contact)
+    """Hull-contact distance (L_own + L_i) / 2 and safety distance d_safe,i per target (m).
+
+    d_safe,i = max(d_safe, target_domain_lengths L_i) + (L_own + L_i) / 2: the clearance between hull ends is
+    the own ship's safety distance, or the target's own domain abeam when that is larger (a big ship).
+    """
+    lengths = observation.targets.length_m
+    contact = readonly(0.5 * (observation.own.model.length_m + lengths))
+    clearance = np.maximum(params.d_safe_m, params.target_domain_lengths * lengths)
+    return contact, readonly(clearance + contact)
 
 
-def _encounter(observation: Observation, params: SbmpcParams, safe: Array,
-               memory: PlannerMemory | None = None) -> tuple[Encounter, NDArray[np.bool_]]:
+def _encounter(observation: Observation, params: SbmpcParams, contact: Array, safe: Array,
+               memory: PlannerMemory) -> tuple[Encounter, NDArray[np.bool_]]:
+    """The encounter (held situations applied) and the COLREG-assessed targets."""
     own, tg = observation.own, observation.targets
     encounter = classify(own.north_m, own.east_m, own.course_rad, own.speed_mps, tg.north_m, tg.east_m,
                          tg.course_rad, tg.speed_mps, params)
     passed = (encounter.tcpa_s <= 0.0) & (encounter.range_m > safe)
-    relevant = readonly((encounter.range_m < params.d_init_m) & ~passed, bool)
-    held = dict(memory.situations) if memory is not None else {}
-    if held:
-        codes = encounter.situation.tolist()
-        situation = np.array([held.get(tid, 0) or code if relevant[i] else code
-                              for i, (tid, code) in enumerate(zip(tg.ids, codes, strict=True))], dtype=np.int64)
-        situation.setflags(write=False)
-        encounter = replace(encounter, situation=situation)
-    return encounter, relevant
+    risk = (encounter.tcpa_s > 0.0) & (_entry_time_s(observation, encounter, safe + params.d_close_m
+                                                     - params.d_safe_m) <= params.risk_time_s)
+    held = dict(memory.situations)
+    was_held = np.array([tid in held for tid in tg.ids], dtype=bool)
+    candidate = (encounter.range_m < params.d_init_m) & ~passed & (risk | was_held)
+    codes = encounter.situation.tolist()
+    situation = np.array([held.get(tid, 0) or code if candidate[i] else code
+                          for i, (tid, code) in enumerate(zip(tg.ids, codes, strict=True))], dtype=np.int64)
+    situation.setflags(write=False)
+    encounter = replace(encounter, situation=situation)
+    return encounter, readonly(candidate & (situation != enc.NONE), bool)
 
 
-def is_active(observation: Observation, params: SbmpcParams) -> bool:
-    """Whether any target is relevant: within d_init and not passed (range opening and outside d_safe,i).
+def _recent_change(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -> bool:
+    """Whether the offsets in force were changed less than ``hold_s`` ago (the planner stays active meanwhile)."""
+    return observation.time_s - memory.changed_at_s < params.hold_s - 1e-9
 
-    An inactive plan chooses the nominal candidate.
+
+def _entry_time_s(observation: Observation, encounter: Encounter, ring_m: Array) -> Array:
+    """When the straight-line track first comes within ``ring_m`` of the own ship (inf: never)."""
+    own, tg = observation.own, observation.targets
+    vn, ve = tg.velocity()
+    own_vn, own_ve = own.speed_mps * np.cos(own.course_rad), own.speed_mps * np.sin(own.course_rad)
+    speed = np.hypot(vn - own_vn, ve - own_ve)
+    half_chord = np.sqrt(np.maximum(ring_m**2 - encounter.cpa_m**2, 0.0)) / np.maximum(speed, 1e-9)
+    inside = encounter.range_m <= ring_m
+    return np.where(inside, 0.0, np.where(encounter.cpa_m < ring_m, encounter.tcpa_s - half_chord, np.inf))
+
+
+def _may_come_close(observation: Observation, params: SbmpcParams, safe: Array) -> NDArray[np.bool_]:
+    """Targets that some candidate could bring inside d_safe,i within the horizon (a cheap superset).
+
+    The own ship stays within max(U, U_ref) t of where it is (speed commands are at most U_ref); a target
+    that never comes that close cannot be a hazard for any candidate.
     """
-    return bool(_encounter(observation, params, _distances(observation, params)[1])[1].any())
+    own, tg = observation.own, observation.targets
+    t = np.linspace(0.0, params.horizon_s, 61)
+    vn, ve = tg.velocity()
+    reach = 1.05 * max(own.speed_mps, own.route.speed_mps) * t + params.prediction_step_s * own.speed_mps
+    dn = tg.north_m[:, None] + vn[:, None] * t[None, :] - own.north_m
+    de = tg.east_m[:, None] + ve[:, None] * t[None, :] - own.east_m
+    return (np.hypot(dn, de) - reach[None, :] < safe[:, None]).any(axis=1)
+
+
+def is_active(observation: Observation, params: SbmpcParams, memory: PlannerMemory | None = None) -> bool:
+    """Whether the planner may be active: a target assessed, or one that could come inside d_safe,i.
+
+    When this is False, :func:`plan` is inactive too and chooses the nominal candidate (a superset test).
+    """
+    memory = memory or NOMINAL_MEMORY
+    contact, safe = _distances(observation, params)
+    assessed = _encounter(observation, params, contact, safe, memory)[1]
+    return bool(assessed.any() or _recent_change(observation, memory, params)
+                or _may_come_close(observation, params, safe).any())
+
+
+def _stand_on_stages(observation: Observation, encounter: Encounter, assessed: NDArray[np.bool_], safe: Array,
+                     memory: PlannerMemory, params: SbmpcParams) -> NDArray[np.int64]:
+    """Rule 17 stage per target, never going back from 17(a)(ii)/(b) once reached (held in memory)."""
+    # a bigger target needs a larger clearance: its action points come earlier by the extra clearance / U
+    extra_m = np.maximum(params.target_domain_lengths * observation.targets.length_m - params.d_safe_m, 0.0)
+    extra_s = extra_m / max(observation.own.route.speed_mps, 1.0)
+    stage = stand_on_stage(np.where(assessed, encounter.situation, 0), encounter.cpa_m, encounter.tcpa_s - extra_s,
+                           safe, params)
+    held = dict(memory.stand_on)
+    before = np.array([held.get(tid, 0) for tid in observation.targets.ids], dtype=np.int64)
+    out = np.where(stage != enc.STAND_ON_NONE, np.maximum(stage, before), stage)
+    return readonly(out, np.int64)
+
+
+def _stand_on_hazard(m: Measures, stage: NDArray[np.int64], nominal: int) -> Measures:
+    """Rule 17(a)(i): a stand-on target's hazard counts only where a candidate makes it worse than standing on.
+
+    While the give-way vessel still has room to act, the straight-line prediction of the target (which
+    assumes it will not act) is the give-way vessel's problem; the own ship answers only for the risk its
+    own maneuver adds: max(0, H_k,i − H_nominal,i).
+    """
+    keep = stage == enc.STAND_ON_KEEP
+    if not keep.any():
+        return m
+    hazard = np.where(keep[None, :], np.maximum(m.hazard - m.hazard[nominal][None, :], 0.0), m.hazard)
+    hazard_time = np.where(hazard > 0.0, m.hazard_time_s, np.nan)
+    hazard.setflags(write=False)
+    hazard_time.setflags(write=False)
+    return replace(m, hazard=hazard, hazard_time_s=hazard_time)
 
 
 def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -> PlanResult:
     """Evaluate every candidate behaviour and choose the cheapest (see module docstring)."""
     own, tg = observation.own, observation.targets
     contact, safe = _distances(observation, params)
-    encounter, relevant = _encounter(observation, params, safe, memory)
-    active = bool(relevant.any())
-    memory_in = memory if active else NOMINAL_MEMORY
+    encounter, assessed = _encounter(observation, params, contact, safe, memory)
+    stage = _stand_on_stages(observation, encounter, assessed, safe, memory, params)
     vn, ve = tg.velocity()
     offsets, factors = candidate_grid(params)
+    nominal = int(np.flatnonzero((offsets == 0.0) & (factors == 1.0))[0])
+    # Rule 17(a)(i) "keep course and speed": a change from the offsets in force (the memory; with a stand-on
+    # target assessed the planner is active, so the memory is the one the costs use)
+    maneuvering = readonly((offsets != memory.course_offset_rad) | (factors != memory.speed_factor), bool)
     course_ref, leg_array = guide(own.route, own.north_m, own.east_m, own.leg_index)
     leg = int(leg_array)
-    pred = predict_own(own.north_m, own.east_m, own.course_rad, own.speed_mps, leg, own.route, own.model,
-                       offsets, factors, tg.north_m[relevant], tg.east_m[relevant], vn[relevant], ve[relevant],
-                       safe[relevant], params)
-    tn, te = predict_targets(tg.north_m, tg.east_m, vn, ve, pred.time_s)
-    tn.setflags(write=False)
-    te.setflags(write=False)
-    m = costs.measure(pred, tn, te, vn, ve, tg.course_rad, safe, contact, relevant, encounter, own.course_rad, offsets,
-                      params)
+    everyone = readonly(np.ones(tg.count, dtype=bool), bool)
+
+    def evaluate(answered: NDArray[np.bool_]) -> tuple[OwnPrediction, Array, Array, Measures]:
+        # the offset is held until the answered targets are passed along each candidate's prediction
+        pred = predict_own(own.north_m, own.east_m, own.course_rad, own.speed_mps, leg, own.route, own.model,
+                           offsets, factors, tg.north_m[answered], tg.east_m[answered], vn[answered],
+                           ve[answered], safe[answered], params)
+        tn, te = predict_targets(tg.north_m, tg.east_m, vn, ve, pred.time_s)
+        tn.setflags(write=False)
+        te.setflags(write=False)
+        m = costs.measure(pred, tn, te, vn, ve, tg.course_rad, safe, contact, everyone, encounter, own.course_rad,
+                          offsets, params, assessed, stage, maneuvering, own.route.speed_mps)
+        return pred, tn, te, m
+
+    pred, tn, te, m = evaluate(assessed)
+    hazards = (m.hazard > 0.0).any(axis=0)
+    if (hazards & ~assessed).any():  # hazard-only targets also hold the maneuver until they are passed
+        pred, tn, te, m = evaluate(readonly(assessed | hazards, bool))
+    m = _stand_on_hazard(m, stage, nominal)
+    hazard_only = readonly(~assessed & (m.hazard > 0.0).any(axis=0), bool)
+    recent = _recent_change(observation, memory, params)
+    active = bool(assessed.any() or hazard_only.any() or recent)
+    memory_in = memory if active else NOMINAL_MEMORY
+    in_force = active and (memory_in.course_offset_rad != 0.0 or memory_in.speed_factor != 1.0 or recent)
+    switch = params.recent_switch_cost if recent else params.switch_cost
     terms = {
         "collision": costs.collision_cost(m),
         "colregs": costs.colregs_cost(m, params),
         "transition": costs.transition_cost(m, params),
         "speed_deviation": costs.speed_deviation_cost(factors, params),
         "course_deviation": costs.course_deviation_cost(offsets, params),
-        "speed_change": costs.speed_change_cost(factors, memory_in.speed_factor, params),
-        "course_change": costs.course_change_cost(offsets, memory_in.course_offset_rad, params),
+        "speed_change": costs.speed_change_cost(factors, memory_in.speed_factor, params, offsets,
+                                                memory_in.course_offset_rad, switch if in_force else 0.0),
+        "course_change": costs.course_change_cost(offsets, memory_in.course_offset_rad, params,
+                                                  switch if in_force else 0.0),
     }
     total = np.zeros(offsets.shape[0])
     for name in costs.COST_NAMES:
@@ -194,14 +301,15 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
         total = total + terms[name]
     total.setflags(write=False)
     chosen = _choose(total, offsets, factors)
-    nominal = int(np.flatnonzero((offsets == 0.0) & (factors == 1.0))[0])
-    held = tuple((tid, int(code)) for tid, code, rel in zip(tg.ids, encounter.situation, relevant, strict=True)
-                 if rel and code)
-    hazard_only = readonly(~relevant & (m.cpa_m < safe[None, :]).any(axis=0), bool)
-    stage = stand_on_stage(np.where(relevant, encounter.situation, 0), encounter.cpa_m, encounter.tcpa_s, safe, params)
-    memory_out = PlannerMemory(float(offsets[chosen]), float(factors[chosen]), held)
+    held = tuple((tid, int(code)) for tid, code, a in zip(tg.ids, encounter.situation, assessed, strict=True)
+                 if a and code)
+    held_stages = tuple((tid, int(s)) for tid, s, a in zip(tg.ids, stage, assessed, strict=True)
+                        if a and s > enc.STAND_ON_KEEP)
+    changed = offsets[chosen] != memory_in.course_offset_rad or factors[chosen] != memory_in.speed_factor
+    memory_out = PlannerMemory(float(offsets[chosen]), float(factors[chosen]), held, held_stages,
+                               observation.time_s if changed else memory_in.changed_at_s)
     return PlanResult(
-        observation=observation, params=params, active=active, assessed=relevant, hazard_only=hazard_only,
+        observation=observation, params=params, active=active, assessed=assessed, hazard_only=hazard_only,
         stand_on_stage=stage,
         course_ref_rad=float(course_ref),
         speed_ref_mps=own.route.speed_mps, course_offsets_rad=offsets, speed_factors=factors, costs=terms,
