@@ -4,8 +4,9 @@ title: Head-on encounter of a 100 m ferry with another ferry (high inertia)
 description: >
   The own ship is the high-inertia ferry model (100 m, 1 deg/s turn rate, 60 s speed time constant) on a
   straight 9 km leg at 7 m/s; another 100 m ferry comes the other way, 40 m to starboard of the route. The
-  planner looks further ahead and keeps a larger distance than for the Telemetron (planner overrides), so
-  that its slow response is visible: the decision point comes early and the turn takes about a minute.
+  planner's defaults follow the ship (docs/planner.md, "Defaults from the vessel": d_safe 400 m, horizon
+  780 s), so it looks further ahead and keeps a larger distance than for the Telemetron, and its slow
+  response is visible: the decision point comes early and the turn takes about a minute and a half.
 duration_s: 900
 time_step_s: 0.5
 own_ship:
@@ -23,10 +24,3 @@ targets:
     speed_mps: 7.0
     length_m: 100.0
     width_m: 16.0
-planner:
-  d_init_m: 4000.0
-  d_close_m: 3000.0
-  d_safe_m: 400.0
-  horizon_s: 600.0
-  sample_step_s: 1.0
-  prediction_step_s: 10.0

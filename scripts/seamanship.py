@@ -32,13 +32,21 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--no-library", action="store_true")
     ap.add_argument("--worst", type=int, default=10, help="list this many worst encounters")
+    ap.add_argument("--progress", action="store_true", help="print each run's id and per-run verdict as it ends")
     args = ap.parse_args(argv)
     combos = list(product(KINDS, sorted(VESSELS)))
     per = -(-args.count // len(combos))
     docs: list[object] = [d for kind, vessel in combos for d in generate(kind, per, args.seed, vessel)]
     items: list[object] = ([] if args.no_library else list(library.list_ids())) + docs
+    figures = []
     with ProcessPoolExecutor(max_workers=args.jobs) as pool:
-        figures = list(pool.map(_figures, items, chunksize=4))
+        for f in pool.map(_figures, items):
+            figures.append(f)
+            if args.progress:
+                worst = min((t.clearance_m / t.required_m for t in f.targets), default=float("nan"))
+                print(f"{len(figures)}/{len(items)} {f.scenario_id} worst ratio {worst:.2f} first {f.first_action_ok} "
+                      f"stand-on {f.stand_on_ok} port {f.port_turns_for_port_crosser} quick {f.quick_changes} "
+                      f"route {f.back_on_route} changes {[t.changes for t in f.targets]}", flush=True)
     lib = [f for f in figures if not f.scenario_id.startswith("gen-")]
     gen = [f for f in figures if f.scenario_id.startswith("gen-")]
     for name, group in (("library", lib), ("generated", gen), ("all", figures)):

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from itertools import pairwise
 
 import numpy as np
 
@@ -86,7 +87,7 @@ def _cross_track_m(run: RunRecord, j: int) -> float:
     pts = np.array(run.scenario.own_ship.route.waypoints_m)
     p = np.array([run.own_north_m[j], run.own_east_m[j]])
     best = math.inf
-    for a, b in zip(pts[:-1], pts[1:], strict=True):
+    for a, b in pairwise(pts):
         ab = b - a
         t = float(np.clip(np.dot(p - a, ab) / np.dot(ab, ab), 0.0, 1.0))
         best = min(best, float(np.linalg.norm(p - (a + t * ab))))
@@ -101,7 +102,7 @@ def run_figures(run: RunRecord) -> RunFigures:
     change_at = [i for i in range(1, len(plans)) if chosen[i] != chosen[i - 1]]
     if plans and chosen[0] != (0.0, 1.0):
         change_at.insert(0, 0)
-    quick = sum(1 for a, b in zip(change_at[:-1], change_at[1:], strict=True)
+    quick = sum(1 for a, b in pairwise(change_at)
                 if plans[b].time_s - plans[a].time_s < MIN_CHANGE_GAP_S - 1e-9)
     in_play = np.array([p.assessed | p.hazard_only for p in plans])           # (plans, targets)
     figures = []
@@ -121,7 +122,8 @@ def run_figures(run: RunRecord) -> RunFigures:
             overlap = overlap or rectangles_overlap(a, b)
         rows = np.flatnonzero(in_play[:, i])
         changes = sum(1 for c in change_at if rows[0] <= c <= rows[-1] + 1)
-        bearing = math.atan2(run.targets_east_m[i, j] - run.own_east_m[j], run.targets_north_m[i, j] - run.own_north_m[j])
+        bearing = math.atan2(run.targets_east_m[i, j] - run.own_east_m[j],
+                             run.targets_north_m[i, j] - run.own_north_m[j])
         port = float(wrap_to_pi(bearing - run.own_course_rad[j])) < 0.0
         required = float(plans[0].safe_distance_m[i]) - contact
         assessed = np.flatnonzero([p.assessed[i] for p in plans])

@@ -1,8 +1,11 @@
-"""Closed-loop acceptance over every library scenario: safe separation, no collision, COLREG-sensible manoeuvres.
+"""Closed-loop acceptance over every library scenario, as a navigator judges it (issue 7's criteria).
 
 Parametrised over ``library.list_ids()`` at collection time, so a scenario added to ``scenarios/`` is
-tested without editing this file. Independent truths: distances from the recorded trajectories
-(recomputed here, not taken from metrics alone), rules 14, 15 and 17(c) of COLREG.
+tested without editing this file. Every case asserts every criterion that applies to it: the safety
+criteria and Rules 8/16/17(c) always; the first action (Rules 14, 15) when the own ship gives way to every
+target it first assesses; standing on (Rule 17(a)(i)) when it stands on for every one; port-to-port when a
+target is met head-on; the return to the route when the run lasts long enough after the encounter.
+Independent truths: distances and hull rectangles from the recorded trajectories, COLREG rules 8, 14–17.
 """
 
 from __future__ import annotations
@@ -15,54 +18,45 @@ import pytest
 from colav_explain.metrics import run_metrics
 from colav_explain.planner import encounter as enc
 from colav_explain.scenario import library
+from colav_explain.seamanship import run_figures
 
-MIN_SEPARATION_M = 50.0
 IDS = library.list_ids()
 
 
 def test_library_is_not_empty():
-    assert "trial-1-head-on" in IDS
-    assert len(IDS) >= 1
+    assert "trial-1-head-on" in IDS and "crossing-give-way-target" in IDS
 
 
 @pytest.mark.parametrize("scenario_id", IDS)
-def test_minimum_separation_and_no_collision(run_by_id, scenario_id):
+def test_seamanship(run_by_id, scenario_id):
     run = run_by_id(scenario_id)
+    f = run_figures(run)
     m = run_metrics(run)
-    assert not m.collision
-    for i, t in enumerate(m.targets):
-        d = np.hypot(run.own_north_m - run.targets_north_m[i], run.own_east_m - run.targets_east_m[i])
-        assert t.min_separation_m == pytest.approx(float(d.min()), abs=1e-9)
-        assert t.min_separation_m >= MIN_SEPARATION_M, f"{scenario_id} {t.target_id}: {t.min_separation_m:.1f} m"
-        assert not t.collision
-    # the run covers the whole scenario
     assert run.times_s[-1] == pytest.approx(run.scenario.duration_s)
-
-
-@pytest.mark.parametrize("scenario_id", IDS)
-def test_first_manoeuvre_for_a_give_way_situation_is_starboard_or_slow_down(run_by_id, scenario_id):
-    # Rules 14 and 15: with a head-on or a crossing-from-starboard target (and no stand-on target) in the
-    # first plan, the first manoeuvre turns to starboard or only reduces speed, never to port.
-    run = run_by_id(scenario_id)
-    situations = set(run.plans[0].encounter.situation.tolist())
-    applies = bool(situations & {enc.HEAD_ON, enc.CROSSING_GIVE_WAY}) and enc.CROSSING_STAND_ON not in situations
-    m = run_metrics(run)
-    if not applies or m.first_maneuver_time_s is None:
-        return
-    chi, factor = m.first_maneuver_course_offset_rad, m.first_maneuver_speed_factor
-    assert chi > 0.0 or (chi == 0.0 and factor < 1.0), (
-        f"{scenario_id}: first manoeuvre at t = {m.first_maneuver_time_s} s is {math.degrees(chi):+.0f}°, P = {factor}")
-
-
-@pytest.mark.parametrize("scenario_id", IDS)
-def test_no_port_turn_while_standing_on_for_a_port_side_crosser(run_by_id, scenario_id):
-    # Rule 17(c): a stand-on vessel that acts for a crossing vessel on her port side shall not alter course
-    # to port for it.
-    run = run_by_id(scenario_id)
-    bad = []
-    for p in run.plans:
-        e = p.encounter
-        port_crosser = (e.situation == enc.CROSSING_STAND_ON) & p.assessed & (e.relative_bearing_rad < 0.0)
-        if port_crosser.any() and p.chosen_course_offset_rad < 0.0:
-            bad.append((p.time_s, round(math.degrees(p.chosen_course_offset_rad))))
-    assert not bad, f"{scenario_id}: {len(bad)} port turns with a port-side crosser, first (t, χ°): {bad[:5]}"
+    # safety: no collision, no hull overlap, the clearance at least 70 % of the required one
+    assert not m.collision
+    assert f.targets, f"{scenario_id}: no target was ever in play"
+    for t in f.targets:
+        i = run.target_ids.index(t.target_id)
+        d = np.hypot(run.own_north_m - run.targets_north_m[i], run.own_east_m - run.targets_east_m[i])
+        half = 0.5 * (run.plans[0].observation.own.model.length_m + run.scenario.targets[i].length_m)
+        assert t.clearance_m == pytest.approx(float(d.min()) - half, abs=1e-9)
+        assert not t.overlap
+        assert t.clearance_m >= 0.7 * t.required_m, f"{scenario_id} {t.target_id}: {t.clearance_m:.0f} m"
+        if t.head_on:  # Rule 14: port to port
+            assert t.passed_port_to_port, f"{scenario_id} {t.target_id}: head-on passed starboard to starboard"
+    # Rule 17(c): never to port for a port-side crosser; Rules 8 and 16: no change hard on the heels of another
+    assert f.port_turns_for_port_crosser == 0
+    assert f.quick_changes == 0
+    first = next(p for p in run.plans if p.assessed.any())
+    roles = {enc.ROLES[int(s)] for s in first.encounter.situation[first.assessed]}
+    if roles == {"give-way"}:  # Rules 14, 15: the first action is to starboard or a reduction of speed
+        assert f.first_action_ok, f"{scenario_id}: first action {math.degrees(m.first_maneuver_course_offset_rad):+.0f}°"
+    else:
+        assert f.first_action_ok is None
+    if roles == {"stand-on"}:  # Rule 17(a)(i): course and speed kept until the action point
+        assert f.stand_on_ok
+    else:
+        assert f.stand_on_ok is None
+    # back on the route once every target is passed (None: the run ends too soon after the encounter to judge)
+    assert f.back_on_route is not False, f"{scenario_id}: not back on the route at the end"

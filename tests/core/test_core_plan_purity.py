@@ -101,7 +101,7 @@ def test_memory_out_is_the_chosen_offsets(observation_of, memory):
 
 INACTIVE = {
     "no targets": [],
-    "target beyond d_init": [("FAR", 5000.0, 30.0, 180.0, 8.0)],
+    "target far beyond the horizon": [("FAR", 9000.0, 30.0, 180.0, 8.0)],
     "target passed, opening astern": [("PASSED", -800.0, 40.0, 180.0, 8.0)],
     "stationary and far": [("BUOY", 4000.0, 0.0, 0.0, 0.0)],
 }
@@ -123,9 +123,44 @@ def test_inactive_plan_chooses_nominal_with_zero_hazard(observation_of, targets,
     assert np.count_nonzero(p.total_cost == 0.0) == 1
 
 
-def test_target_within_d_init_and_closing_activates(observation_of):
-    d = PARAMS.d_init_m
-    near = plan(observation_of((0.0, 0.0, 0.0, 8.0), [("TS1", d - 50.0, 30.0, 180.0, 8.0)]), NOMINAL_MEMORY, PARAMS)
-    far = plan(observation_of((0.0, 0.0, 0.0, 8.0), [("TS1", d + 50.0, 30.0, 180.0, 8.0)]), NOMINAL_MEMORY, PARAMS)
-    assert near.active and near.assessed.tolist() == [True]
-    assert not far.active
+def _head_on_at_entry_time(entry_s):
+    """North start of a reciprocal target (8 m/s, 30 m to starboard) whose track enters d_close,i at ``entry_s``."""
+    ring = PARAMS.d_close_m + 8.45  # d_close,i = d_safe,i + d_close - d_safe, two 8.45 m hulls
+    return 16.0 * entry_s + math.sqrt(ring**2 - 30.0**2)
+
+
+def test_rule_7_risk_within_the_horizon_assesses_the_target(observation_of):
+    # Rule 7 (DCPA/TCPA), not range: assessed once the straight-line track enters d_close,i within risk_time_s
+    t = PARAMS.risk_time_s
+    near = plan(observation_of((0.0, 0.0, 0.0, 8.0), [("TS1", _head_on_at_entry_time(t - 5.0), 30.0, 180.0, 8.0)]),
+                NOMINAL_MEMORY, PARAMS)
+    far = plan(observation_of((0.0, 0.0, 0.0, 8.0), [("TS1", _head_on_at_entry_time(t + 5.0), 30.0, 180.0, 8.0)]),
+               NOMINAL_MEMORY, PARAMS)
+    assert near.active and near.assessed.tolist() == [True] and near.hazard_only.tolist() == [False]
+    assert far.assessed.tolist() == [False]
+
+
+def test_a_clear_passing_is_not_assessed(observation_of):
+    # reciprocal course 600 m to starboard: no risk of collision (CPA clearance beyond d_close), no COLREG term
+    p = plan(observation_of((0.0, 0.0, 0.0, 8.0), [("TS1", 1500.0, 600.0, 180.0, 8.0)]), NOMINAL_MEMORY, PARAMS)
+    assert p.assessed.tolist() == [False]
+    assert np.all(p.costs["colregs"] == 0.0) and np.all(p.costs["transition"] == 0.0)
+
+
+def test_a_stationary_hazard_counts_in_the_collision_term_only(observation_of):
+    # a buoy 600 m ahead, 300 m to starboard: no COLREG situation, but a 45° starboard offset (path offset
+    # Δ tan 45° = 300 m) runs onto it, so it is a hazard for that candidate and only for the collision term
+    p = plan(observation_of((0.0, 0.0, 0.0, 8.0), [("BUOY", 600.0, 300.0, 0.0, 0.0)]), NOMINAL_MEMORY, PARAMS)
+    k = p.candidate_index(math.radians(45.0), 1.0)
+    assert p.assessed.tolist() == [False] and p.hazard_only.tolist() == [True] and p.active
+    assert p.costs["collision"][k] > 0.0 and np.all(p.costs["colregs"] == 0.0)
+    assert p.chosen_index == p.nominal_index
+
+
+def test_a_hazard_beyond_d_init_counts(observation_of):
+    # a 17 m/s target head-on, 7300 m away (beyond d_init = 7200 m): not assessed, yet the nominal candidate's
+    # prediction meets it within the horizon, so it enters the collision term whatever its range
+    p = plan(observation_of((0.0, 0.0, 0.0, 8.0), [("FAST", 7300.0, 0.0, 180.0, 17.0)]), NOMINAL_MEMORY, PARAMS)
+    assert 7300.0 > PARAMS.d_init_m
+    assert p.assessed.tolist() == [False] and p.hazard_only.tolist() == [True]
+    assert p.costs["collision"][p.nominal_index] > 0.0

@@ -17,8 +17,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from colav_explain.planner import cost as costs
-from colav_explain.planner.cost import Measures
 from colav_explain.planner import encounter as enc
+from colav_explain.planner.cost import Measures
 from colav_explain.planner.encounter import Encounter, classify, stand_on_stage
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.prediction import OwnPrediction, predict_own, predict_targets
@@ -199,7 +199,7 @@ def _may_come_close(observation: Observation, params: SbmpcParams, safe: Array) 
     reach = 1.05 * max(own.speed_mps, own.route.speed_mps) * t + params.prediction_step_s * own.speed_mps
     dn = tg.north_m[:, None] + vn[:, None] * t[None, :] - own.north_m
     de = tg.east_m[:, None] + ve[:, None] * t[None, :] - own.east_m
-    return (np.hypot(dn, de) - reach[None, :] < safe[:, None]).any(axis=1)
+    return np.asarray((np.hypot(dn, de) - reach[None, :] < safe[:, None]).any(axis=1), dtype=bool)
 
 
 def is_active(observation: Observation, params: SbmpcParams, memory: PlannerMemory | None = None) -> bool:

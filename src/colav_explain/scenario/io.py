@@ -9,7 +9,7 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
-from typing import Annotated, Any
+from typing import Annotated, Any, Literal
 
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
@@ -53,6 +53,7 @@ class _TargetIn(_Strict):
     speed_mps: NonNegative
     length_m: Positive = 20.0
     width_m: Positive = 5.0
+    behaviour: Literal["straight", "give-way"] = "straight"
 
 
 class _ScenarioIn(_Strict):
@@ -145,7 +146,7 @@ def _to_model(doc: _ScenarioIn, source: str) -> Scenario:
         own_ship=OwnShipSpec(own.model, own.position_m[0], own.position_m[1], rad(own.course_deg),
                              own.speed_mps, route),
         targets=tuple(TargetSpec(t.id, t.position_m[0], t.position_m[1], rad(t.course_deg), t.speed_mps,
-                                 t.length_m, t.width_m) for t in doc.targets),
+                                 t.length_m, t.width_m, t.behaviour) for t in doc.targets),
         planner=dict(doc.planner), source=source)
 
 

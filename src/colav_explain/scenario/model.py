@@ -34,7 +34,7 @@ class OwnShipSpec:
 
 @dataclass(frozen=True, slots=True)
 class TargetSpec:
-    """A target vessel moving in a straight line at constant velocity."""
+    """A target vessel: straight at constant velocity, or a simple COLREG give-way maneuver (``behaviour``)."""
 
     id: str
     north_m: float
@@ -43,6 +43,8 @@ class TargetSpec:
     speed_mps: float
     length_m: float = 20.0
     width_m: float = 5.0
+    behaviour: str = "straight"
+    """``straight`` or ``give-way`` (see :mod:`colav_explain.sim.target_behaviour`)."""
 
 
 @dataclass(frozen=True, slots=True)

@@ -7,9 +7,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
+import numpy as np
+
 from colav_explain.scenario.model import Scenario
 from colav_explain.sim.guidance import RouteGeometry, guide, update_leg
-from colav_explain.sim.state import Observation, OwnShipState, TargetStates
+from colav_explain.sim.state import Observation, OwnShipState, TargetStates, readonly
+from colav_explain.sim.target_behaviour import steer
 from colav_explain.sim.vessel_models import get_model, rk4_step
 
 
@@ -20,6 +23,10 @@ class World:
     time_s: float
     own: OwnShipState
     targets: TargetStates
+    give_way: tuple[bool, ...] = ()
+    """Per target: ``behaviour: give-way`` (see :mod:`colav_explain.sim.target_behaviour`); empty: all straight."""
+    planned_course_rad: tuple[float, ...] = ()
+    """Per target: the course it started on (a give-way target returns to it)."""
 
 
 def initial_world(scenario: Scenario) -> World:
@@ -36,7 +43,7 @@ def initial_world(scenario: Scenario) -> World:
     targets = TargetStates.build(tuple(x.id for x in t), [x.north_m for x in t], [x.east_m for x in t],
                                  [x.course_rad for x in t], [x.speed_mps for x in t], [x.length_m for x in t],
                                  [x.width_m for x in t])
-    return World(0.0, own, targets)
+    return World(0.0, own, targets, tuple(x.behaviour == "give-way" for x in t), tuple(x.course_rad for x in t))
 
 
 def observe(world: World) -> Observation:
@@ -60,7 +67,12 @@ def step(world: World, course_offset_rad: float, speed_factor: float, dt_s: floa
     new_own = replace(own, north_m=float(n), east_m=float(e), course_rad=float(c), speed_mps=float(u), leg_index=leg)
     tg = world.targets
     vn, ve = tg.velocity()
-    new_targets = TargetStates.build(tg.ids, tg.north_m + vn * dt_s, tg.east_m + ve * dt_s, tg.course_rad,
+    course = tg.course_rad
+    if any(world.give_way):
+        course = readonly(steer(np.array(world.give_way), np.array(world.planned_course_rad), tg.north_m, tg.east_m,
+                                tg.course_rad, tg.speed_mps, own.north_m, own.east_m, own.course_rad, own.speed_mps,
+                                dt_s))
+    new_targets = TargetStates.build(tg.ids, tg.north_m + vn * dt_s, tg.east_m + ve * dt_s, course,
                                      tg.speed_mps, tg.length_m, tg.width_m)
-    return World(world.time_s + dt_s, new_own, new_targets)
+    return replace(world, time_s=world.time_s + dt_s, own=new_own, targets=new_targets)
 

@@ -1,0 +1,112 @@
+"""Rule 17 (stand-on), the give-way target behaviour and the switching cost, against COLREG and hand values."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from colav_explain.pipeline import run_scenario
+from colav_explain.planner import cost as costs
+from colav_explain.planner import encounter as enc
+from colav_explain.planner.params import SbmpcParams
+from colav_explain.planner.sbmpc import NOMINAL_MEMORY, PlannerMemory, plan
+from colav_explain.sim import target_behaviour as tb
+from colav_explain.sim.world import initial_world, step
+
+PARAMS = SbmpcParams()
+U = 8.0
+
+
+def port_crosser(observation_of, tcpa_s):
+    """A Telemetron crossing from port at right angles; both reach (U t, 0) together after ``tcpa_s``."""
+    d = U * tcpa_s
+    return observation_of((0.0, 0.0, 0.0, U), [("TS1", d, -d, 90.0, U)])
+
+
+def test_stand_on_keeps_course_and_speed_at_17a_i(observation_of):
+    p = plan(port_crosser(observation_of, 200.0), NOMINAL_MEMORY, PARAMS)
+    assert p.encounter.situation.tolist() == [enc.CROSSING_STAND_ON]
+    assert enc.STAND_ON_STAGES[int(p.stand_on_stage[0])] == "17(a)(i)"
+    assert p.chosen_index == p.nominal_index
+    moving = (p.course_offsets_rad != 0.0) | (p.speed_factors != 1.0)
+    assert np.all(p.measures.violation[moving, 0] == costs.VIOLATION_STAND_ON_ACTION)
+    assert np.all(p.costs["colregs"][moving] == PARAMS.kappa)
+    assert p.measures.violation[p.nominal_index, 0] == costs.NO_VIOLATION
+    # the straight-line collision course is the give-way vessel's to resolve: standing on costs no hazard
+    assert p.costs["collision"][p.nominal_index] == 0.0
+
+
+def test_the_new_violation_code_is_appended():
+    assert costs.VIOLATIONS[:5] == ("none", "a starboard-to-starboard passing", "a turn to port", "crossing ahead",
+                                    "standing on into a collision")
+    assert costs.VIOLATIONS[costs.VIOLATION_STAND_ON_ACTION] == "manoeuvring while the stand-on vessel"
+
+
+def test_stand_on_may_act_at_17a_ii_and_never_to_port(observation_of):
+    p = plan(port_crosser(observation_of, PARAMS.stand_on_may_act_tcpa_s - 5.0), NOMINAL_MEMORY, PARAMS)
+    assert enc.STAND_ON_STAGES[int(p.stand_on_stage[0])] == "17(a)(ii)"
+    assert p.maneuvers
+    assert p.chosen_course_offset_rad >= 0.0  # Rule 17(c)
+    assert not np.any(p.measures.violation[:, 0] == costs.VIOLATION_STAND_ON_ACTION)
+    port = p.course_offsets_rad < 0.0
+    assert np.all(p.measures.violation[port, 0] == costs.VIOLATION_PORT_TURN)
+    # the stage is held: the own ship's action opening the straight-line CPA does not send it back to 17(a)(i)
+    assert dict(p.memory_out.stand_on) == {"TS1": enc.STAND_ON_MAY_ACT}
+
+
+def test_must_act_below_the_17b_point(observation_of):
+    p = plan(port_crosser(observation_of, PARAMS.stand_on_must_act_tcpa_s - 5.0), NOMINAL_MEMORY, PARAMS)
+    assert enc.STAND_ON_STAGES[int(p.stand_on_stage[0])] == "17(b)"
+
+
+def test_switching_cost_while_a_maneuver_is_in_force(observation_of):
+    # a give-way crossing with a 45° starboard maneuver in force, chosen 30 s ago: every other candidate pays
+    obs = observation_of((0.0, 0.0, 0.0, U), [("TS1", 1200.0, 1200.0, 270.0, U)])
+    memory = PlannerMemory(math.radians(45.0), 1.0, (("TS1", enc.CROSSING_GIVE_WAY),), (), -30.0)
+    p = plan(obs, memory, PARAMS)
+    k = p.candidate_index(math.radians(45.0), 1.0)
+    j = p.candidate_index(math.radians(30.0), 1.0)
+    slow = p.candidate_index(math.radians(45.0), 0.5)
+    assert p.costs["course_change"][k] == 0.0 and p.costs["speed_change"][k] == 0.0
+    assert p.costs["course_change"][j] == PARAMS.k_dchi_port * math.radians(15.0) ** 2 + PARAMS.switch_cost
+    assert p.costs["speed_change"][slow] == PARAMS.k_dp * 0.5 + PARAMS.switch_cost
+    # within hold_s of the last change the switching cost is the recent one
+    recent = plan(obs, PlannerMemory(math.radians(45.0), 1.0, memory.situations, (), -5.0), PARAMS)
+    assert recent.costs["course_change"][j] == PARAMS.k_dchi_port * math.radians(15.0) ** 2 + PARAMS.recent_switch_cost
+    # the total is still the plain sum, the chosen candidate the cheapest
+    assert np.array_equal(p.total_cost, sum(p.costs[n] for n in costs.COST_NAMES))
+    assert p.total_cost[p.chosen_index] == p.total_cost.min()
+
+
+def test_give_way_target_alters_to_starboard_and_returns(scenario_by_id):
+    world = initial_world(scenario_by_id("crossing-give-way-target"))
+    planned = float(world.targets.course_rad[0])
+    courses = []
+    for _ in range(900):
+        world = step(world, 0.0, 1.0, 0.5)
+        courses.append(float(world.targets.course_rad[0]))
+    change = np.degrees(np.unwrap(np.array(courses) - planned))
+    assert abs(change.max() - math.degrees(tb.GIVE_WAY_ALTERATION_RAD)) < 1e-9
+    assert change.min() >= -1e-9  # only to starboard (Rule 15 / 8)
+    first = int(np.argmax(change > 0.0))
+    assert abs(first * 0.5 - (300.0 - tb.GIVE_WAY_TCPA_S)) <= 1.0  # acts when the planned TCPA reaches 180 s
+    assert abs(change[-1]) < 1e-9  # back on its planned course once passed
+    assert np.all(np.abs(np.diff(change)) <= math.degrees(tb.TURN_RATE_RAD_S) * 0.5 + 1e-9)
+
+
+def test_own_ship_stands_on_while_the_give_way_target_acts(scenario_by_id):
+    run = run_scenario(scenario_by_id("crossing-give-way-target"))
+    assert not any(p.maneuvers for p in run.plans)
+    stages = {int(p.stand_on_stage[0]) for p in run.plans if p.assessed[0]}
+    assert stages == {enc.STAND_ON_KEEP}
+    d = np.hypot(run.own_north_m - run.targets_north_m[0], run.own_east_m - run.targets_east_m[0])
+    assert d.min() > PARAMS.d_safe_m + 8.45
+
+
+def test_straight_targets_keep_course(scenario_by_id):
+    world = initial_world(scenario_by_id("crossing-stand-on"))
+    course = float(world.targets.course_rad[0])
+    for _ in range(600):
+        world = step(world, 0.0, 1.0, 0.5)
+    assert float(world.targets.course_rad[0]) == course
