@@ -51,7 +51,8 @@ def test_seamanship(run_by_id, scenario_id):
     first = next(p for p in run.plans if p.assessed.any())
     roles = {enc.ROLES[int(s)] for s in first.encounter.situation[first.assessed]}
     if roles == {"give-way"}:  # Rules 14, 15: the first action is to starboard or a reduction of speed
-        assert f.first_action_ok, f"{scenario_id}: first action {math.degrees(m.first_maneuver_course_offset_rad):+.0f}°"
+        chi = m.first_maneuver_course_offset_rad or 0.0
+        assert f.first_action_ok, f"{scenario_id}: first action {math.degrees(chi):+.0f}°"
     else:
         assert f.first_action_ok is None
     if roles == {"stand-on"}:  # Rule 17(a)(i): course and speed kept until the action point

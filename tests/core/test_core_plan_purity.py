@@ -161,6 +161,6 @@ def test_a_hazard_beyond_d_init_counts(observation_of):
     # a 17 m/s target head-on, 7300 m away (beyond d_init = 7200 m): not assessed, yet the nominal candidate's
     # prediction meets it within the horizon, so it enters the collision term whatever its range
     p = plan(observation_of((0.0, 0.0, 0.0, 8.0), [("FAST", 7300.0, 0.0, 180.0, 17.0)]), NOMINAL_MEMORY, PARAMS)
-    assert 7300.0 > PARAMS.d_init_m
+    assert PARAMS.d_init_m < 7300.0
     assert p.assessed.tolist() == [False] and p.hazard_only.tolist() == [True]
     assert p.costs["collision"][p.nominal_index] > 0.0
