@@ -227,10 +227,16 @@ def test_constructed_plans_sum_and_memory_terms(observation_of, case, memory):
     _check_plan_sums(p)
     k_last = p.candidate_index(memory.course_offset_rad, memory.speed_factor)
     assert p.costs["speed_change"][k_last] == 0.0 and p.costs["course_change"][k_last] == 0.0
-    np.testing.assert_array_equal(p.costs["speed_change"],
-                                  costs.speed_change_cost(p.speed_factors, memory.speed_factor, PARAMS))
-    np.testing.assert_array_equal(p.costs["course_change"],
-                                  costs.course_change_cost(p.course_offsets_rad, memory.course_offset_rad, PARAMS))
+    # a maneuver in force (memory not nominal, the planner active, last change long ago) adds switch_cost to
+    # every other candidate: in course_change when χ_ca differs, else in speed_change
+    switch = PARAMS.switch_cost if p.active and (memory.course_offset_rad, memory.speed_factor) != (0.0, 1.0) else 0.0
+    other_course = p.course_offsets_rad != memory.course_offset_rad
+    other_speed_only = (p.speed_factors != memory.speed_factor) & ~other_course
+    np.testing.assert_array_equal(p.costs["speed_change"], PARAMS.k_dp * np.abs(p.speed_factors - memory.speed_factor)
+                                  + switch * other_speed_only)
+    change = p.course_offsets_rad - memory.course_offset_rad
+    weight = np.where(change >= 0.0, PARAMS.k_dchi_starboard, PARAMS.k_dchi_port)
+    np.testing.assert_array_equal(p.costs["course_change"], weight * change**2 + switch * other_course)
 
 
 @pytest.mark.parametrize(("target", "situation"), [

@@ -89,7 +89,7 @@ def measure(pred: OwnPrediction, targets_north_m: Array, targets_east_m: Array, 
     ``contact_m`` is the CPA below which the hulls touch ((L_own + L_i) / 2). ``relevant`` masks the targets
     counted in the hazard (every target); ``assessed`` the COLREG-assessed ones, whose violations and
     transitions are judged for every candidate whatever its own CPA; ``stand_on_stage`` is the Rule 17 stage
-    per target and ``maneuvering`` (k,) marks the candidates that change the offsets in force.
+    per target and ``maneuvering`` (k,) marks the candidates that leave the autopilot's references.
     ``speed_ref_mps`` is the floor of the relative speed in C (the autopilot's speed reference).
     """
     own_speed2 = float(speed_ref_mps) ** 2

@@ -254,9 +254,8 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     vn, ve = tg.velocity()
     offsets, factors = candidate_grid(params)
     nominal = int(np.flatnonzero((offsets == 0.0) & (factors == 1.0))[0])
-    # Rule 17(a)(i) "keep course and speed": a change from the offsets in force (the memory; with a stand-on
-    # target assessed the planner is active, so the memory is the one the costs use)
-    maneuvering = readonly((offsets != memory.course_offset_rad) | (factors != memory.speed_factor), bool)
+    # Rule 17(a)(i) "keep course and speed": follow the autopilot (the route and its speed), no offset
+    maneuvering = readonly((offsets != 0.0) | (factors != 1.0), bool)
     course_ref, leg_array = guide(own.route, own.north_m, own.east_m, own.leg_index)
     leg = int(leg_array)
     everyone = readonly(np.ones(tg.count, dtype=bool), bool)
@@ -270,14 +269,20 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
         tn.setflags(write=False)
         te.setflags(write=False)
         m = costs.measure(pred, tn, te, vn, ve, tg.course_rad, safe, contact, everyone, encounter, own.course_rad,
-                          offsets, params, assessed, stage, maneuvering, own.route.speed_mps)
+                          offsets, params, assessed, cost_stage, maneuvering, own.route.speed_mps)
         return pred, tn, te, m
 
+    # Rule 17(a)(i) binds only while the own ship is stand-on to every target it answers: a give-way duty to
+    # another assessed target, or a stand-on target past 17(a)(i), means it acts anyway (it still must not turn
+    # to port for a port-side vessel, Rule 17(c)); then every target's full hazard counts
+    give_way_duty = assessed & np.isin(encounter.situation, [enc.HEAD_ON, enc.OVERTAKING, enc.CROSSING_GIVE_WAY])
+    acting = bool(give_way_duty.any() or (stage > enc.STAND_ON_KEEP).any())
+    cost_stage = readonly(np.where(acting & (stage == enc.STAND_ON_KEEP), enc.STAND_ON_NONE, stage), np.int64)
     pred, tn, te, m = evaluate(assessed)
     hazards = (m.hazard > 0.0).any(axis=0)
     if (hazards & ~assessed).any():  # hazard-only targets also hold the maneuver until they are passed
         pred, tn, te, m = evaluate(readonly(assessed | hazards, bool))
-    m = _stand_on_hazard(m, stage, nominal)
+    m = _stand_on_hazard(m, cost_stage, nominal)
     hazard_only = readonly(~assessed & (m.hazard > 0.0).any(axis=0), bool)
     recent = _recent_change(observation, memory, params)
     active = bool(assessed.any() or hazard_only.any() or recent)
