@@ -236,7 +236,9 @@ def test_constructed_plans_sum_and_memory_terms(observation_of, case, memory):
                                   + switch * other_speed_only)
     change = p.course_offsets_rad - memory.course_offset_rad
     weight = np.where(change >= 0.0, PARAMS.k_dchi_starboard, PARAMS.k_dchi_port)
-    np.testing.assert_array_equal(p.costs["course_change"], weight * change**2 + switch * other_course)
+    small = (change != 0.0) & (np.abs(change) < math.radians(30.0) - 1e-12)  # Rule 8(b): under 30°
+    np.testing.assert_array_equal(p.costs["course_change"], weight * change**2 + switch * other_course
+                                  + PARAMS.switch_cost * small)
 
 
 @pytest.mark.parametrize(("target", "situation"), [

@@ -69,11 +69,13 @@ def test_switching_cost_while_a_maneuver_is_in_force(observation_of):
     j = p.candidate_index(math.radians(30.0), 1.0)
     slow = p.candidate_index(math.radians(45.0), 0.5)
     assert p.costs["course_change"][k] == 0.0 and p.costs["speed_change"][k] == 0.0
-    assert p.costs["course_change"][j] == PARAMS.k_dchi_port * math.radians(15.0) ** 2 + PARAMS.switch_cost
+    small = PARAMS.switch_cost  # a 15° change is under the 30° of Rule 8(b)
+    assert p.costs["course_change"][j] == PARAMS.k_dchi_port * math.radians(15.0) ** 2 + PARAMS.switch_cost + small
     assert p.costs["speed_change"][slow] == PARAMS.k_dp * 0.5 + PARAMS.switch_cost
     # within hold_s of the last change the switching cost is the recent one
     recent = plan(obs, PlannerMemory(math.radians(45.0), 1.0, memory.situations, (), -5.0), PARAMS)
-    assert recent.costs["course_change"][j] == PARAMS.k_dchi_port * math.radians(15.0) ** 2 + PARAMS.recent_switch_cost
+    assert recent.costs["course_change"][j] == (PARAMS.k_dchi_port * math.radians(15.0) ** 2
+                                                + PARAMS.recent_switch_cost + small)
     # the total is still the plain sum, the chosen candidate the cheapest
     assert np.array_equal(p.total_cost, sum(p.costs[n] for n in costs.COST_NAMES))
     assert p.total_cost[p.chosen_index] == p.total_cost.min()

@@ -15,7 +15,8 @@ Cost terms (costs are minimised; every term is ≥ 0):
 - ``speed_deviation`` f_Uref = K_P (1 − P); ``course_deviation`` f_χref = K_χ χ_ca² (side-dependent K_χ).
 - ``speed_change`` f_ΔU = K_ΔP |P − P_last|; ``course_change`` f_Δχ = K_Δχ (χ_ca − χ_last)², K_Δχ by the
   side of the change; while a maneuver is in force, leaving it adds ``switch_cost`` to one of the two
-  (course_change if χ_ca changes, else speed_change): hysteresis against zig-zag (Rules 8 and 16).
+  (course_change if χ_ca changes, else speed_change): hysteresis against zig-zag (Rules 8 and 16); a course
+  change under ``min_alteration_rad`` (30°) pays it as well (Rule 8(b): readily apparent, no small alterations).
 
 The total is the plain sum of the seven terms (linearly additive, as the paper requires). The original
 SB-MPC takes max_i max_t of (C R + κ μ + κ_TC τ) instead; see ``docs/planner.md``.
@@ -208,8 +209,11 @@ def course_change_cost(course_offsets_rad: Array, last_course_offset_rad: float,
     """f_Δχ = K_Δχ (χ_ca − χ_last)², K_Δχ for a change to starboard or to port, plus the switching cost.
 
     While a maneuver is in force the planner passes ``switch_cost`` > 0: every candidate with another course
-    offset pays it (Rules 8 and 16: hold one substantial action unless another is markedly better).
+    offset pays it (Rules 8 and 16: hold one substantial action unless another is markedly better). A change
+    smaller than ``min_alteration_rad`` pays ``params.switch_cost`` too (Rule 8(b): no small alterations).
     """
     change = course_offsets_rad - last_course_offset_rad
     weight = np.where(change >= 0.0, params.k_dchi_starboard, params.k_dchi_port)
-    return weight * change**2 + switch_cost * (course_offsets_rad != last_course_offset_rad)
+    small = (change != 0.0) & (np.abs(change) < params.min_alteration_rad - 1e-12)
+    moved = course_offsets_rad != last_course_offset_rad
+    return weight * change**2 + switch_cost * moved + params.switch_cost * small

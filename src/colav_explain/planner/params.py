@@ -82,6 +82,8 @@ class SbmpcParams:
     """Rule 17(b): below this straight-line TCPA the stand-on own ship must act."""
     switch_cost: float = 2.0
     """Rules 8 and 16: added to the change terms of any candidate other than the maneuver in force (hysteresis)."""
+    min_alteration_rad: float = math.radians(30.0)
+    """Rule 8(b): a course alteration smaller than this (but not zero) pays ``switch_cost`` in course_change."""
     hold_s: float = 15.0
     """Within this time of the last change of maneuver, leaving the one in force costs ``recent_switch_cost``."""
     recent_switch_cost: float = 10.0
@@ -98,8 +100,7 @@ class SbmpcParams:
                 problems.append((name, f"expected a positive finite number, got {value!r}"))
         for name in ("k_coll", "p_exponent", "kappa", "kappa_tc", "k_p", "k_chi_starboard", "k_chi_port",
                      "k_dp", "k_dchi_starboard", "k_dchi_port", "moving_speed_mps", "switch_cost", "hold_s",
-                     "recent_switch_cost",
-                     "target_domain_lengths"):
+                     "min_alteration_rad", "recent_switch_cost", "target_domain_lengths"):
             value = getattr(self, name)
             if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
                 problems.append((name, f"expected a non-negative finite number, got {value!r}"))
