@@ -1,18 +1,32 @@
-"""``colav-explain bench``: planner, closed-loop and explanation timings (medians over repeats).
+"""``colav-explain bench``: planner, closed-loop and explanation timings, and the cold start of a fresh process.
 
-The planner cases mirror the reference timing of colav-simulator's Python SB-MPC
-(``shared/reference/sbmpc.md`` §12): own ship at the origin heading north at 7 m/s; (a) one head-on
-target at (900, 0) m with velocity (−7, 0) m/s; (b) four targets. Our horizon is 600 samples
-(300 s at 0.5 s), ten times the reference's 60.
+Every case reports CPU time of the calling thread (``time.thread_time``) and wall time (``time.perf_counter``)
+per call: median, 10th and 90th percentile over the repeats. The planner cases mirror the reference timing of
+colav-simulator's Python SB-MPC (``shared/reference/sbmpc.md`` §12): own ship at the origin heading north at
+7 m/s; (a) one head-on target at (900, 0) m with velocity (−7, 0) m/s; (b) four targets; our horizon is 600
+samples (300 s at 0.5 s), ten times the reference's 60. A dense decision space (201 course offsets × 5 speed
+factors against 10 targets) shows what the compiled kernels make practical. The cold start runs fresh Python
+processes: the first plan with the compiled kernels cached (warm) and with an empty numba cache (a temporary
+``NUMBA_CACHE_DIR``, so every kernel compiles), and ``colav-explain run trial-1-head-on`` as from a shell.
 """
 
 from __future__ import annotations
 
+import json
 import math
+import os
 import statistics
+import subprocess
+import sys
+import tempfile
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
 from functools import partial
+from typing import Any
+
+import numba
+import numpy
 
 from colav_explain.explain.api import explain_run
 from colav_explain.pipeline import run_scenario
@@ -25,9 +39,49 @@ from colav_explain.sim.vessel_models import TELEMETRON
 
 _CASE_A = [(900.0, 0.0, -7.0, 0.0)]
 _CASE_B = [(900.0, 20.0, -6.0, 0.0), (500.0, 500.0, 0.0, -6.0), (300.0, -10.0, 2.0, 0.0), (600.0, -600.0, 0.0, 6.0)]
+_DENSE_TARGETS = [(r * math.cos(b), r * math.sin(b), -6.0 * math.cos(b), -6.0 * math.sin(b))
+                  for r, b in ((400.0 + 90.0 * i, math.radians(-80.0 + 17.0 * i)) for i in range(10))]
+"""Ten targets on bearings −80°…+73° at 400–1210 m, each heading at the own ship's start point at 6 m/s."""
+_DENSE_PARAMS = SbmpcParams(course_offsets_rad=tuple(math.radians(tenths / 10.0) for tenths in range(-900, 901, 9)),
+                            speed_factors=(1.0, 0.75, 0.5, 0.25, 0.0))
+"""1 005 candidates: course offsets −90°…+90° in 0.9° steps × five speed factors."""
+
+_FIRST_PLAN = """
+import json, time
+w0, c0 = time.perf_counter(), time.process_time()
+from colav_explain.bench import bench_observation
+from colav_explain.planner.params import SbmpcParams
+from colav_explain.planner.sbmpc import NOMINAL_MEMORY, plan
+w1, c1 = time.perf_counter(), time.process_time()
+plan(bench_observation(1), NOMINAL_MEMORY, SbmpcParams())
+w2, c2 = time.perf_counter(), time.process_time()
+print(json.dumps({"import_wall_s": w1 - w0, "import_cpu_s": c1 - c0, "first_plan_wall_s": w2 - w1,
+                  "first_plan_cpu_s": c2 - c1}))
+"""
+"""Run by a fresh interpreter: the time to import the planner, then to make its first plan."""
 
 
-def _observation(targets: list[tuple[float, float, float, float]]) -> Observation:
+@dataclass(frozen=True, slots=True)
+class Timing:
+    """One benchmark case: per-call CPU and wall times in milliseconds over ``repeats`` calls."""
+
+    name: str
+    repeats: int
+    cpu_ms: tuple[float, float, float]
+    """(median, p10, p90) of CPU time."""
+    wall_ms: tuple[float, float, float]
+    """(median, p10, p90) of wall time."""
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain JSON types."""
+        return {"name": self.name, "repeats": self.repeats,
+                "cpu_ms": dict(zip(("median", "p10", "p90"), self.cpu_ms, strict=True)),
+                "wall_ms": dict(zip(("median", "p10", "p90"), self.wall_ms, strict=True))}
+
+
+def bench_observation(n_targets: int) -> Observation:
+    """The bench's own ship on a straight route north with 1 (head-on), 4 or 10 (dense case) targets."""
+    targets = {1: _CASE_A, 4: _CASE_B, 10: _DENSE_TARGETS}[n_targets]
     route = RouteGeometry.from_waypoints(((0.0, 0.0), (10000.0, 0.0)), 7.0, TELEMETRON.lookahead_m,
                                          TELEMETRON.acceptance_radius_m)
     own = OwnShipState(0.0, 0.0, 0.0, 7.0, 0, route, TELEMETRON)
@@ -37,35 +91,104 @@ def _observation(targets: list[tuple[float, float, float, float]]) -> Observatio
     return Observation(0.0, own, ts)
 
 
-def _median_ms(fn: Callable[[], object], repeats: int, warmup: int = 3) -> float:
+def _spread(values_s: list[float]) -> tuple[float, float, float]:
+    """(median, p10, p90) in milliseconds."""
+    ms = sorted(1000.0 * v for v in values_s)
+    if len(ms) == 1:
+        return ms[0], ms[0], ms[0]
+    deciles = statistics.quantiles(ms, n=10, method="inclusive")
+    return statistics.median(ms), deciles[0], deciles[-1]
+
+
+def time_calls(name: str, fn: Callable[[], object], repeats: int, warmup: int = 3) -> Timing:
+    """Time ``repeats`` calls of ``fn`` after ``warmup`` untimed ones."""
     for _ in range(warmup):
         fn()
-    times = []
+    cpu, wall = [], []
     for _ in range(repeats):
-        start = time.perf_counter()
+        c0, w0 = time.thread_time(), time.perf_counter()
         fn()
-        times.append(time.perf_counter() - start)
-    return 1000.0 * statistics.median(times)
+        c1, w1 = time.thread_time(), time.perf_counter()
+        cpu.append(c1 - c0)
+        wall.append(w1 - w0)
+    return Timing(name, repeats, _spread(cpu), _spread(wall))
 
 
-def run_benchmarks(repeats: int = 50) -> str:
-    """Run every benchmark and return a plain-text report."""
+def _subprocess(args: list[str], cache_dir: str | None) -> tuple[float, str]:
+    """Run a fresh interpreter with this package on its path; its wall time (s) and standard output."""
+    env = dict(os.environ)
+    package_root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    env["PYTHONPATH"] = os.pathsep.join(p for p in (package_root, env.get("PYTHONPATH")) if p)
+    if cache_dir is not None:
+        env["NUMBA_CACHE_DIR"] = cache_dir
+    start = time.perf_counter()
+    done = subprocess.run([sys.executable, *args], env=env, capture_output=True, text=True, check=True)
+    return time.perf_counter() - start, done.stdout
+
+
+def cold_start(repeats: int) -> dict[str, Any]:
+    """Fresh processes: first plan with a warm and with an empty kernel cache; ``run trial-1-head-on`` (warm)."""
+    out: dict[str, Any] = {}
+    for label, empty in (("warm_cache", False), ("empty_cache", True)):
+        samples = []
+        for _ in range(repeats if not empty else 1):
+            with tempfile.TemporaryDirectory(prefix="colav-numba-") as tmp:
+                wall, stdout = _subprocess(["-c", _FIRST_PLAN], tmp if empty else None)
+            samples.append({"process_wall_s": wall, **json.loads(stdout)})
+        out[label] = {key: statistics.median(s[key] for s in samples) for key in samples[0]} | {
+            "repeats": len(samples)}
+    runs = [_subprocess(["-m", "colav_explain", "run", "trial-1-head-on"], None)[0] for _ in range(repeats)]
+    out["run_trial_1_wall_s"] = statistics.median(runs)
+    return out
+
+
+def run_benchmarks(repeats: int = 50, cold_repeats: int = 3) -> dict[str, Any]:
+    """Run every benchmark; a JSON-ready report (see :func:`format_report`)."""
     params = SbmpcParams()
-    lines = [f"planner: {len(params.course_offsets_rad) * len(params.speed_factors)} candidates, "
-             f"{params.n_samples}-sample horizon ({params.horizon_s:g} s at {params.sample_step_s:g} s), "
-             f"rollouts integrated every {params.prediction_step_s:g} s"]
-    for name, targets in (("1 target (head-on)", _CASE_A), ("4 targets", _CASE_B)):
-        obs = _observation(targets)
-        ms = _median_ms(partial(plan, obs, NOMINAL_MEMORY, params), repeats)
-        lines.append(f"  plan(), {name}: median {ms:.2f} ms")
+    cases = [time_calls(f"plan(), {name}", partial(plan, bench_observation(n), NOMINAL_MEMORY, params), repeats)
+             for n, name in ((1, "1 target (head-on)"), (4, "4 targets"))]
+    dense = bench_observation(10)
+    n_dense = len(_DENSE_PARAMS.course_offsets_rad) * len(_DENSE_PARAMS.speed_factors)
+    cases.append(time_calls(f"plan(), {n_dense} candidates x 10 targets",
+                            partial(plan, dense, NOMINAL_MEMORY, _DENSE_PARAMS), max(repeats // 5, 3), warmup=1))
     scenario = load("trial-4-crossing-give-way-and-stand-on")
     small = max(repeats // 10, 3)
-    ms_run = _median_ms(lambda: run_scenario(scenario), small, warmup=1)
     run = run_scenario(scenario)
-    lines.append(f"  whole run of {scenario.id} ({scenario.duration_s:g} s, {len(run.plans)} plans): "
-                 f"median {ms_run:.0f} ms")
-    ms_explain = _median_ms(lambda: explain_run(run, at_time_s=0.0), small, warmup=1)
+    cases.append(time_calls(f"whole run of {scenario.id} ({scenario.duration_s:g} s, {len(run.plans)} plans)",
+                            lambda: run_scenario(scenario), small, warmup=1))
     point = explain_run(run, at_time_s=0.0)
-    lines.append(f"  one explanation of {scenario.id} from t = 0 (ahead-of-time search to t = "
-                 f"{point.decision_time_s:g} s plus both foils): median {ms_explain:.1f} ms")
+    cases.append(time_calls(f"one explanation of {scenario.id} from t = 0 (look-ahead to t = "
+                            f"{point.decision_time_s:g} s, both foils)", lambda: explain_run(run, at_time_s=0.0),
+                            small, warmup=1))
+    return {
+        "setup": {"candidates": len(params.course_offsets_rad) * len(params.speed_factors),
+                  "samples": params.n_samples, "sample_step_s": params.sample_step_s,
+                  "prediction_step_s": params.prediction_step_s, "python": sys.version.split()[0],
+                  "numpy": numpy.__version__, "numba": numba.__version__, "cpus": os.cpu_count()},
+        "cases": [c.to_dict() for c in cases],
+        "cold_start": cold_start(cold_repeats) if cold_repeats > 0 else None,
+    }
+
+
+def format_report(report: dict[str, Any]) -> str:
+    """The report as plain text: one line per case, CPU time first."""
+    s = report["setup"]
+    lines = [f"planner: {s['candidates']} candidates, {s['samples']}-sample horizon at {s['sample_step_s']:g} s, "
+             f"rollouts integrated every {s['prediction_step_s']:g} s (Python {s['python']}, numpy {s['numpy']}, "
+             f"numba {s['numba']}, {s['cpus']} CPUs)",
+             "per call, ms: CPU time (this thread) median [p10, p90] | wall time median [p10, p90]"]
+    for c in report["cases"]:
+        cpu, wall = c["cpu_ms"], c["wall_ms"]
+        lines.append(f"  {c['name']}: CPU {cpu['median']:.3g} [{cpu['p10']:.3g}, {cpu['p90']:.3g}] | "
+                     f"wall {wall['median']:.3g} [{wall['p10']:.3g}, {wall['p90']:.3g}]  (n = {c['repeats']})")
+    cold = report["cold_start"]
+    if cold is not None:
+        lines.append("cold start of a fresh process, s (wall; CPU in brackets):")
+        for label in ("warm_cache", "empty_cache"):
+            x = cold[label]
+            lines.append(f"  {label.replace('_', ' ')}: import {x['import_wall_s']:.2f} ({x['import_cpu_s']:.2f}), "
+                         f"first plan {x['first_plan_wall_s']:.3f} ({x['first_plan_cpu_s']:.3f}), whole process "
+                         f"{x['process_wall_s']:.2f}  (n = {x['repeats']})")
+        lines.append(f"  colav-explain run trial-1-head-on, whole process (warm cache): "
+                     f"{cold['run_trial_1_wall_s']:.2f}")
     return "\n".join(lines)

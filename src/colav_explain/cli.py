@@ -72,10 +72,12 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
-    from colav_explain.bench import run_benchmarks
+    from colav_explain.bench import format_report, run_benchmarks
 
-    print(run_benchmarks(repeats=args.repeats))
-    return 0
+    if args.repeats < 1 or args.cold_repeats < 0:
+        raise InputError("bench: expected --repeats >= 1 and --cold-repeats >= 0")
+    report = run_benchmarks(repeats=args.repeats, cold_repeats=args.cold_repeats)
+    return _emit(format_report(report), report, args.json)
 
 
 def _explain_args(p: argparse.ArgumentParser) -> None:
@@ -163,8 +165,11 @@ def build_parser() -> argparse.ArgumentParser:
                    help="PNG: snapshot time (default: the first decision point); GIF: start time (default 0)")
     p.add_argument("--palette", default="dusk", choices=["day", "dusk", "night"])
     p.set_defaults(func=_cmd_render)
-    p = sub.add_parser("bench", help="time the planner and a whole trial run")
-    p.add_argument("--repeats", type=int, default=50)
+    p = sub.add_parser("bench", help="time the planner, a whole trial run, an explanation and the cold start")
+    p.add_argument("--repeats", type=int, default=50, help="calls per planner case (default 50; fewer for the rest)")
+    p.add_argument("--cold-repeats", type=int, default=3, metavar="N",
+                   help="fresh processes per cold-start figure (default 3; 0 skips the cold start)")
+    p.add_argument("--json", metavar="OUT", help="also write the report as JSON to OUT ('-' for stdout only)")
     p.set_defaults(func=_cmd_bench)
     return parser
 

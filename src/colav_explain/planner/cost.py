@@ -26,6 +26,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from colav_explain.planner import encounter as enc
+from colav_explain.planner.cpa import cpa_and_hazard
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.prediction import OwnPrediction
 from colav_explain.units import wrap_to_pi
@@ -83,33 +84,13 @@ def measure(pred: OwnPrediction, targets_north_m: Array, targets_east_m: Array, 
 
     ``contact_m`` is the CPA below which the hulls touch ((L_own + L_i) / 2).
     """
-    tn, te = targets_north_m, targets_east_m                                    # (i, j)
-    dn = tn[None, :, :] - pred.north_m[:, None, :]                              # (k, i, j)
-    de = te[None, :, :] - pred.east_m[:, None, :]
-    d2 = dn * dn + de * de
-    j_cpa = np.argmin(d2, axis=2)                                               # (k, i)
-    k_idx, i_idx = np.indices(j_cpa.shape)
-    cpa = np.sqrt(d2[k_idx, i_idx, j_cpa])
-    tcpa = pred.time_s[j_cpa]
-    # hazard C R on samples j >= 1 inside the safety distance of relevant targets
-    safe2 = np.square(safe_distance_m)[None, :, None]
-    inside = (d2 <= safe2) & relevant[None, :, None]
-    inside[:, :, 0] = False
-    hazard_kij = np.zeros_like(d2)
-    if inside.any():
-        k, i, j = np.nonzero(inside)
-        rel_vn = pred.velocity_north_mps[k, j] - targets_vn_mps[i]
-        rel_ve = pred.velocity_east_mps[k, j] - targets_ve_mps[i]
-        ratio = safe2[0, i, 0] / np.maximum(d2[k, i, j], 1.0)
-        risk = ratio ** (0.5 * params.q_exponent) / pred.time_s[j] ** params.p_exponent
-        hazard_kij[k, i, j] = params.k_coll * (rel_vn * rel_vn + rel_ve * rel_ve) * risk
-    j_haz = np.argmax(hazard_kij, axis=2)
-    hazard = hazard_kij[k_idx, i_idx, j_haz]
-    hazard_time = np.where(hazard > 0.0, pred.time_s[j_haz], np.nan)
+    # CPA along each prediction and hazard C R of the relevant targets (compiled, planner.cpa)
+    cpa, tcpa, rel_n, rel_e, vn_c, ve_c, hazard, hazard_time = cpa_and_hazard(
+        pred.north_m, pred.east_m, pred.velocity_north_mps, pred.velocity_east_mps, pred.time_s, targets_north_m,
+        targets_east_m, targets_vn_mps, targets_ve_mps, safe_distance_m, relevant, params.k_coll,
+        params.p_exponent, params.q_exponent)
     # passing geometry at CPA
-    vn_c, ve_c = pred.velocity_north_mps[k_idx, j_cpa], pred.velocity_east_mps[k_idx, j_cpa]
     heading = np.where(np.hypot(vn_c, ve_c) > 0.1, np.arctan2(ve_c, vn_c), own_course_rad)
-    rel_n, rel_e = dn[k_idx, i_idx, j_cpa], de[k_idx, i_idx, j_cpa]
     beta = wrap_to_pi(np.arctan2(rel_e, rel_n) - heading)
     side = np.where(beta >= 0.0, 1, -1).astype(np.int64)
     t_course = targets_course_rad[None, :]

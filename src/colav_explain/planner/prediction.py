@@ -4,23 +4,24 @@ Each candidate (χ_ca, P) is simulated with the simulator's own vessel model and
 ``prediction_step_s``, the course command being χ_LOS(x) + χ_ca and the speed command P·U_ref. The
 offset is held until every relevant target is passed along that candidate's own prediction (range
 opening and outside d_safe,i); from then on the commands return to the autopilot's (χ_ca = 0, P = 1)
-and LOS brings the track back onto the route (Hagen et al. 2022). The rollout is vectorised over
-candidates; positions are sampled on the cost grid (``sample_step_s``) by cubic Hermite interpolation
-between the integration nodes, which uses each node's position and velocity.
+and LOS brings the track back onto the route (Hagen et al. 2022). Positions are sampled on the cost grid
+(``sample_step_s``) by cubic Hermite interpolation between the integration nodes, which uses each node's
+position and velocity. The rollout is one compiled kernel (numba) looping over candidates; it calls the
+simulator's own one-ship kernels (``guide_kernel``, ``rk4_from_velocity``), so prediction and simulation share code.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 
 from colav_explain.planner.params import SbmpcParams
-from colav_explain.sim.guidance import RouteGeometry, guide
-from colav_explain.sim.vessel_models import VesselModel, rk4_step
+from colav_explain.sim.guidance import RouteArrays, RouteGeometry, guide_kernel
+from colav_explain.sim.vessel_models import VesselModel, model_constants, rk4_from_velocity
 
 Array = NDArray[np.float64]
 
@@ -44,19 +45,62 @@ def node_count(step_s: float, sample_s: float, n_samples: int) -> int:
     return math.ceil(n_samples * sample_s / step_s - 1e-9)
 
 
-@lru_cache(maxsize=16)
-def _hermite_basis(step_s: float, sample_s: float, n_samples: int) -> tuple[NDArray[np.int64], Array, Array,
-                                                                                Array, Array, Array]:
-    t = np.arange(n_samples + 1, dtype=np.float64) * np.float64(sample_s)
-    idx = np.minimum((t / step_s).astype(np.int64), max(node_count(step_s, sample_s, n_samples) - 1, 0))
-    s: Array = np.asarray(t / step_s - idx, dtype=np.float64)
-    s2, s3 = s * s, s * s * s
-    weights: tuple[Array, ...] = (2 * s3 - 3 * s2 + 1, (s3 - 2 * s2 + s) * step_s, -2 * s3 + 3 * s2,
-                                   (s3 - s2) * step_s, s)
-    for a in (idx, *weights):
-        a.setflags(write=False)
-    h00, h10, h01, h11, frac = weights
-    return idx, h00, h10, h01, h11, frac
+@njit(cache=True)
+def _rollout(north_m: float, east_m: float, course_rad: float, speed_mps: float, leg: int,
+             route: RouteArrays, speed_ref_mps: float,
+             constants: tuple[float, float, float, float, float], course_offsets_rad: Array, speed_factors: Array,
+             targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
+             safe_distance_m: Array, step_s: float, sample_s: float, n_nodes: int,
+             n_samples: int) -> tuple[Array, Array, Array, Array, Array]:
+    """Positions and velocities (n_candidates, n_samples + 1) and return times; see :func:`predict_own`."""
+    n_cand, n_targets = course_offsets_rad.shape[0], targets_north_m.shape[0]
+    safe2 = safe_distance_m * safe_distance_m
+    # cubic Hermite basis of every sample on its node interval [idx, idx + 1]
+    idx = np.empty(n_samples + 1, dtype=np.int64)
+    basis = np.empty((5, n_samples + 1))
+    last_interval = max(n_nodes - 1, 0)
+    for j in range(n_samples + 1):
+        t = j * sample_s
+        idx[j] = min(int(t / step_s), last_interval)
+        s = t / step_s - idx[j]
+        s2, s3 = s * s, s * s * s
+        basis[0, j], basis[1, j] = 2 * s3 - 3 * s2 + 1, (s3 - 2 * s2 + s) * step_s
+        basis[2, j], basis[3, j], basis[4, j] = -2 * s3 + 3 * s2, (s3 - s2) * step_s, s
+    nodes = np.empty((4, n_nodes + 1))
+    out = np.empty((4, n_cand, n_samples + 1))
+    return_time = np.full(n_cand, np.inf)
+    for k in range(n_cand):
+        north, east, course, speed, active_leg = north_m, east_m, course_rad, speed_mps, leg
+        offset, factor = course_offsets_rad[k], speed_factors[k]
+        held = offset != 0.0 or factor != 1.0
+        for c in range(n_nodes + 1):
+            vn, ve = speed * np.cos(course), speed * np.sin(course)
+            nodes[0, c], nodes[1, c], nodes[2, c], nodes[3, c] = north, east, vn, ve
+            if c == n_nodes:
+                break
+            if held and n_targets > 0:
+                t = c * step_s
+                passed = True
+                for i in range(n_targets):
+                    pn = (targets_north_m[i] + targets_vn_mps[i] * t) - north
+                    pe = (targets_east_m[i] + targets_ve_mps[i] * t) - east
+                    opening = pn * (targets_vn_mps[i] - vn) + pe * (targets_ve_mps[i] - ve)
+                    if not (opening > 0.0 and pn * pn + pe * pe > safe2[i]):
+                        passed = False
+                        break
+                if passed:
+                    held, return_time[k], offset, factor = False, t, 0.0, 1.0
+            course_ref, active_leg = guide_kernel(route, north, east, active_leg)
+            north, east, course, speed = rk4_from_velocity(north, east, course, speed, vn, ve, course_ref + offset,
+                                                           speed_ref_mps * factor, constants, step_s)
+        for j in range(n_samples + 1):
+            a, b = idx[j], idx[j] + 1
+            h00, h10, h01, h11, w = basis[0, j], basis[1, j], basis[2, j], basis[3, j], basis[4, j]
+            out[0, k, j] = h00 * nodes[0, a] + h10 * nodes[2, a] + h01 * nodes[0, b] + h11 * nodes[2, b]
+            out[1, k, j] = h00 * nodes[1, a] + h10 * nodes[3, a] + h01 * nodes[1, b] + h11 * nodes[3, b]
+            out[2, k, j] = (1.0 - w) * nodes[2, a] + w * nodes[2, b]
+            out[3, k, j] = (1.0 - w) * nodes[3, a] + w * nodes[3, b]
+    return out[0], out[1], out[2], out[3], return_time
 
 
 def predict_own(north_m: float, east_m: float, course_rad: float, speed_mps: float, leg: int,
@@ -64,59 +108,30 @@ def predict_own(north_m: float, east_m: float, course_rad: float, speed_mps: flo
                 targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
                 safe_distance_m: Array, params: SbmpcParams) -> OwnPrediction:
     """Roll out every candidate over the horizon (see module docstring). Targets: only the relevant ones."""
-    n_cand = course_offsets_rad.shape[0]
     h = params.prediction_step_s
     n_nodes = node_count(h, params.sample_step_s, params.n_samples)
-    north = np.full(n_cand, float(north_m))
-    east = np.full(n_cand, float(east_m))
-    course = np.full(n_cand, float(course_rad))
-    speed = np.full(n_cand, float(speed_mps))
-    legs = np.full(n_cand, int(leg), dtype=np.int64)
-    offset = np.array(course_offsets_rad, dtype=float)
-    factor = np.array(speed_factors, dtype=float)
-    held = (offset != 0.0) | (factor != 1.0)
-    return_time = np.full(n_cand, np.inf)
-    nodes_n, nodes_e = np.empty((n_nodes + 1, n_cand)), np.empty((n_nodes + 1, n_cand))
-    nodes_vn, nodes_ve = np.empty((n_nodes + 1, n_cand)), np.empty((n_nodes + 1, n_cand))
-    safe2 = np.square(safe_distance_m)
-    has_targets = targets_north_m.shape[0] > 0
-    for c in range(n_nodes + 1):
-        vn, ve = speed * np.cos(course), speed * np.sin(course)
-        nodes_n[c], nodes_e[c], nodes_vn[c], nodes_ve[c] = north, east, vn, ve
-        if c == n_nodes:
-            break
-        if has_targets and held.any():
-            t = c * h
-            pn = (targets_north_m + targets_vn_mps * t)[None, :] - north[:, None]
-            pe = (targets_east_m + targets_ve_mps * t)[None, :] - east[:, None]
-            opening = pn * (targets_vn_mps[None, :] - vn[:, None]) + pe * (targets_ve_mps[None, :] - ve[:, None])
-            passed = ((opening > 0.0) & (pn * pn + pe * pe > safe2[None, :])).all(axis=1) & held
-            if passed.any():
-                held &= ~passed
-                return_time[passed] = t
-                offset[passed], factor[passed] = 0.0, 1.0
-        course_ref, legs = guide(route, north, east, legs)
-        course_cmd = course_ref + offset
-        north, east, course, speed = rk4_step(north, east, course, speed, course_cmd, route.speed_mps * factor,
-                                              model, h)
-    idx, h00, h10, h01, h11, frac = _hermite_basis(h, params.sample_step_s, params.n_samples)
-    nxt = idx + 1
-    pos_n = (h00[:, None] * nodes_n[idx] + h10[:, None] * nodes_vn[idx] + h01[:, None] * nodes_n[nxt]
-             + h11[:, None] * nodes_vn[nxt])
-    pos_e = (h00[:, None] * nodes_e[idx] + h10[:, None] * nodes_ve[idx] + h01[:, None] * nodes_e[nxt]
-             + h11[:, None] * nodes_ve[nxt])
-    w = frac[:, None]
-    vel_n = (1.0 - w) * nodes_vn[idx] + w * nodes_vn[nxt]
-    vel_e = (1.0 - w) * nodes_ve[idx] + w * nodes_ve[nxt]
+    def f64(a: Array) -> Array:
+        return np.ascontiguousarray(a, dtype=np.float64)
+
+    pos_n, pos_e, vel_n, vel_e, return_time = _rollout(
+        float(north_m), float(east_m), float(course_rad), float(speed_mps), int(leg), route.kernel_args(),
+        float(route.speed_mps), model_constants(model), f64(course_offsets_rad), f64(speed_factors),
+        f64(targets_north_m), f64(targets_east_m), f64(targets_vn_mps), f64(targets_ve_mps), f64(safe_distance_m),
+        float(h), float(params.sample_step_s), n_nodes, int(params.n_samples))
     time_s: Array = np.asarray(np.arange(params.n_samples + 1) * params.sample_step_s, dtype=np.float64)
-    out: tuple[Array, ...] = (time_s, pos_n.T.copy(), pos_e.T.copy(), vel_n.T.copy(), vel_e.T.copy(), return_time)
+    out: tuple[Array, ...] = (time_s, pos_n, pos_e, vel_n, vel_e, return_time)
     for a in out:
         a.setflags(write=False)
     return OwnPrediction(*out)
 
 
+@njit(cache=True)
 def predict_targets(north_m: Array, east_m: Array, vn_mps: Array, ve_mps: Array,
                     time_s: Array) -> tuple[Array, Array]:
     """Straight-line target positions, arrays of shape (n_targets, n_samples + 1)."""
-    return (north_m[:, None] + vn_mps[:, None] * time_s[None, :],
-            east_m[:, None] + ve_mps[:, None] * time_s[None, :])
+    out = np.empty((2, north_m.shape[0], time_s.shape[0]))
+    for i in range(north_m.shape[0]):
+        for j in range(time_s.shape[0]):
+            out[0, i, j] = north_m[i] + vn_mps[i] * time_s[j]
+            out[1, i, j] = east_m[i] + ve_mps[i] * time_s[j]
+    return out[0], out[1]

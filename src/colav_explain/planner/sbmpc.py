@@ -11,6 +11,7 @@ and goes out in the result; parameters are never written to.
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from functools import lru_cache
 
 import numpy as np
 from numpy.typing import NDArray
@@ -112,8 +113,9 @@ class PlanResult:
         return int(hit[0]) if hit.size else None
 
 
+@lru_cache(maxsize=8)
 def candidate_grid(params: SbmpcParams) -> tuple[Array, Array]:
-    """All (χ_ca, P) pairs: speed factors in the given order, course offsets inside each."""
+    """All (χ_ca, P) pairs: speed factors in the given order, course offsets inside each (read-only, shared)."""
     offsets = np.tile(np.asarray(params.course_offsets_rad, float), len(params.speed_factors))
     factors = np.repeat(np.asarray(params.speed_factors, float), len(params.course_offsets_rad))
     return readonly(offsets), readonly(factors)

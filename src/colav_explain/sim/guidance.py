@@ -4,7 +4,9 @@ For the active leg from waypoint i with leg angle α, the cross-track error is
 e = −(N − N_i) sin α + (E − E_i) cos α and the course reference χ_d = α + atan(−e / Δ).
 The leg switches to the next one when the along-track distance passes (leg length − R_a): the ship
 is within the acceptance radius R_a of the next waypoint or has passed its normal. After the last
-waypoint the last leg is extended. All functions are vectorised over ships (arrays of leg indices).
+waypoint the last leg is extended. The public functions are vectorised over ships (arrays of leg indices)
+and run the compiled one-ship kernels ``leg_kernel`` and ``guide_kernel`` (numba), which the planner's
+rollout calls directly.
 """
 
 from __future__ import annotations
@@ -12,9 +14,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 
 Array = NDArray[np.float64]
+RouteArrays = tuple[Array, Array, Array, Array, Array, Array, float, float]
+"""A route as the kernels take it (:meth:`RouteGeometry.kernel_args`)."""
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -25,6 +30,10 @@ class RouteGeometry:
     start_east_m: Array
     angle_rad: Array
     length_m: Array
+    cos_angle: Array
+    """cos α of each leg (computed once, for the kernels)."""
+    sin_angle: Array
+    """sin α of each leg."""
     speed_mps: float
     lookahead_m: float
     acceptance_radius_m: float
@@ -35,11 +44,17 @@ class RouteGeometry:
         """Build the legs of a route from its waypoints."""
         wp = np.asarray(waypoints_m, dtype=float)
         d = np.diff(wp, axis=0)
-        arrays = (wp[:-1, 0].copy(), wp[:-1, 1].copy(), np.arctan2(d[:, 1], d[:, 0]), np.hypot(d[:, 0], d[:, 1]))
+        angle = np.arctan2(d[:, 1], d[:, 0])
+        arrays = (wp[:-1, 0].copy(), wp[:-1, 1].copy(), angle, np.hypot(d[:, 0], d[:, 1]), np.cos(angle), np.sin(angle))
         for a in arrays:
             a.setflags(write=False)
         return RouteGeometry(*arrays, speed_mps=speed_mps, lookahead_m=lookahead_m,
                              acceptance_radius_m=acceptance_radius_m)
+
+    def kernel_args(self) -> RouteArrays:
+        """The route as the compiled kernels take it: (start N, start E, α, length, cos α, sin α, Δ, R_a)."""
+        return (self.start_north_m, self.start_east_m, self.angle_rad, self.length_m, self.cos_angle, self.sin_angle,
+                float(self.lookahead_m), float(self.acceptance_radius_m))
 
     @property
     def n_legs(self) -> int:
@@ -47,29 +62,78 @@ class RouteGeometry:
         return int(self.angle_rad.shape[0])
 
 
-def leg_coordinates(route: RouteGeometry, north_m: Array | float, east_m: Array | float,
-                    leg: NDArray[np.int64] | int) -> tuple[Array, Array]:
-    """Along-track distance and cross-track error (m, positive = starboard of the leg) on a leg."""
-    dn = np.asarray(north_m) - route.start_north_m[leg]
-    de = np.asarray(east_m) - route.start_east_m[leg]
-    ca, sa = np.cos(route.angle_rad[leg]), np.sin(route.angle_rad[leg])
+@njit(cache=True)
+def leg_kernel(start_north_m: Array, start_east_m: Array, cos_angle: Array, sin_angle: Array, leg: int,
+               north_m: float, east_m: float) -> tuple[float, float]:
+    """Along-track distance and cross-track error (m) of one ship on leg ``leg``."""
+    dn, de = north_m - start_north_m[leg], east_m - start_east_m[leg]
+    ca, sa = cos_angle[leg], sin_angle[leg]
     return dn * ca + de * sa, -dn * sa + de * ca
 
 
-def guide(route: RouteGeometry, north_m: Array | float, east_m: Array | float,
-          leg: NDArray[np.int64] | int) -> tuple[Array, NDArray[np.int64]]:
-    """LOS course reference (rad) and the active leg after waypoint switching, in one pass."""
-    leg = np.asarray(leg, dtype=np.int64)
+@njit(cache=True)
+def guide_kernel(route: RouteArrays, north_m: float, east_m: float, leg: int) -> tuple[float, int]:
+    """LOS course reference (rad) and active leg of one ship; ``route`` from :meth:`RouteGeometry.kernel_args`."""
+    start_north_m, start_east_m, angle_rad, length_m, cos_angle, sin_angle, lookahead_m, acceptance_radius_m = route
+    last = angle_rad.shape[0] - 1
     while True:
-        along, cross = leg_coordinates(route, north_m, east_m, leg)
-        switch = (along >= route.length_m[leg] - route.acceptance_radius_m) & (leg < route.n_legs - 1)
-        if not np.any(switch):
-            return route.angle_rad[leg] - np.arctan(cross / route.lookahead_m), leg
-        leg = leg + switch
+        along, cross = leg_kernel(start_north_m, start_east_m, cos_angle, sin_angle, leg, north_m, east_m)
+        if leg < last and along >= length_m[leg] - acceptance_radius_m:
+            leg += 1
+        else:
+            return angle_rad[leg] - np.arctan(cross / lookahead_m), leg
+
+
+@njit(cache=True)
+def _legs_many(route: RouteArrays, north_m: Array, east_m: Array, leg: NDArray[np.int64]) -> tuple[Array, Array]:
+    start_north_m, start_east_m, _, _, cos_angle, sin_angle, _, _ = route
+    along, cross = np.empty(north_m.shape[0]), np.empty(north_m.shape[0])
+    for k in range(north_m.shape[0]):
+        along[k], cross[k] = leg_kernel(start_north_m, start_east_m, cos_angle, sin_angle, leg[k], north_m[k],
+                                        east_m[k])
+    return along, cross
+
+
+@njit(cache=True)
+def _guide_many(route: RouteArrays, north_m: Array, east_m: Array,
+                leg: NDArray[np.int64]) -> tuple[Array, NDArray[np.int64]]:
+    course, legs = np.empty(north_m.shape[0]), np.empty(north_m.shape[0], dtype=np.int64)
+    for k in range(north_m.shape[0]):
+        course[k], legs[k] = guide_kernel(route, north_m[k], east_m[k], leg[k])
+    return course, legs
+
+
+def _flat(north_m: Array | float, east_m: Array | float,
+          leg: NDArray[np.int64] | int) -> tuple[tuple[int, ...], Array, Array, NDArray[np.int64]]:
+    n, e, g = np.broadcast_arrays(np.asarray(north_m, dtype=np.float64), np.asarray(east_m, dtype=np.float64),
+                                  np.asarray(leg, dtype=np.int64))
+    return n.shape, np.ascontiguousarray(n).reshape(-1), np.ascontiguousarray(e).reshape(-1), \
+        np.ascontiguousarray(g).reshape(-1)
+
+
+def leg_coordinates(route: RouteGeometry, north_m: Array | float, east_m: Array | float,
+                    leg: NDArray[np.int64] | int) -> tuple[Array, Array]:
+    """Along-track distance and cross-track error (m, positive = starboard of the leg) on a leg."""
+    shape, n, e, g = _flat(north_m, east_m, leg)
+    along, cross = _legs_many(route.kernel_args(), n, e, g)
+    return along.reshape(shape), cross.reshape(shape)
+
+
+def guide(route: RouteGeometry, north_m: Array | float, east_m: Array | float,
+          leg: NDArray[np.int64] | int) -> tuple[Array, NDArray[np.int64]] | tuple[float, int]:
+    """LOS course reference (rad) and the active leg after waypoint switching, in one pass.
+
+    Scalars in, (float, int) out (the simulator's path); arrays of any matching shape in, arrays out.
+    """
+    if isinstance(north_m, float | int) and isinstance(east_m, float | int) and isinstance(leg, int):
+        return guide_kernel(route.kernel_args(), float(north_m), float(east_m), leg)
+    shape, n, e, g = _flat(north_m, east_m, leg)
+    course, legs = _guide_many(route.kernel_args(), n, e, g)
+    return course.reshape(shape), legs.reshape(shape)
 
 
 def update_leg(route: RouteGeometry, north_m: Array | float, east_m: Array | float,
-               leg: NDArray[np.int64] | int) -> NDArray[np.int64]:
+               leg: NDArray[np.int64] | int) -> NDArray[np.int64] | int:
     """Active leg index after waypoint switching (may advance several legs at once)."""
     return guide(route, north_m, east_m, leg)[1]
 

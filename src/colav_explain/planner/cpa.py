@@ -1,0 +1,80 @@
+"""CPA along each candidate's prediction and the hazard max_t C·R, per candidate × target (one compiled kernel).
+
+For candidate k and target i over the samples j of the cost grid: d²_kij = |p_i(t_j) − p_k(t_j)|²; the CPA
+is the first sample of least d²; the hazard is max over j ≥ 1 with d_kij ≤ d_safe,i of
+C R = K_coll |v_k(t_j) − v_i|² · (d_safe,i² / max(d²_kij, 1 m²))^(q/2) / t_j^p (``cost`` names the terms),
+for the targets that ``counted`` selects; its time is the first sample of that maximum.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+from numpy.typing import NDArray
+
+Array = NDArray[np.float64]
+
+
+@njit(cache=True)
+def _power(base: float, exponent: float) -> float:
+    """Power with numpy's shortcuts for a scalar exponent (square, sqrt, ...), so that values match numpy's."""
+    if exponent == 2.0:
+        return base * base
+    if exponent == 0.5:
+        return np.sqrt(base)
+    if exponent == 1.0:
+        return base
+    if exponent == -1.0:
+        return 1.0 / base
+    if exponent == 0.0:
+        return 1.0
+    return base**exponent
+
+
+@njit(cache=True)
+def cpa_and_hazard(own_north_m: Array, own_east_m: Array, own_vn_mps: Array, own_ve_mps: Array, time_s: Array,
+                   targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
+                   safe_distance_m: Array, counted: NDArray[np.bool_], k_coll: float, p_exponent: float,
+                   q_exponent: float) -> tuple[Array, Array, Array, Array, Array, Array, Array, Array]:
+    """CPA and hazard of every candidate (k) × target (i), as (k, i) arrays.
+
+    Returns the CPA distance (m) and time (s); target minus own position (north, east, m) and own velocity
+    (north, east, m/s) at the CPA; the hazard C·R (0 where none) and its time (s, nan where none). Own arrays
+    are (n_candidates, n_samples + 1), target positions (n_targets, n_samples + 1), the rest per target.
+    """
+    n_cand, n_targets, n_j = own_north_m.shape[0], targets_north_m.shape[0], time_s.shape[0]
+    out = np.zeros((8, n_cand, n_targets))
+    d2 = np.empty(n_j)
+    d2_bits = d2.view(np.int64)  # d² ≥ 0: its bit patterns order as the values do, and integer minima vectorise
+    half_q = 0.5 * q_exponent
+    for k in range(n_cand):
+        own_n, own_e, own_vn, own_ve = own_north_m[k], own_east_m[k], own_vn_mps[k], own_ve_mps[k]
+        for i in range(n_targets):
+            tn, te = targets_north_m[i], targets_east_m[i]
+            for j in range(n_j):
+                dn, de = tn[j] - own_n[j], te[j] - own_e[j]
+                d2[j] = dn * dn + de * de
+            least = d2_bits[0]
+            for j in range(n_j):
+                least = min(least, d2_bits[j])
+            best = 0
+            while d2_bits[best] != least:
+                best += 1
+            out[0, k, i], out[1, k, i] = np.sqrt(d2[best]), time_s[best]
+            out[2, k, i], out[3, k, i] = tn[best] - own_n[best], te[best] - own_e[best]
+            out[4, k, i], out[5, k, i] = own_vn[best], own_ve[best]
+            out[7, k, i] = np.nan
+            safe2 = safe_distance_m[i] * safe_distance_m[i]
+            if not counted[i] or d2[best] > safe2:
+                continue
+            top, top_j = 0.0, 0
+            for j in range(1, n_j):
+                if d2[j] <= safe2:
+                    rvn, rve = own_vn[j] - targets_vn_mps[i], own_ve[j] - targets_ve_mps[i]
+                    ratio = safe2 / (d2[j] if d2[j] >= 1.0 else 1.0)
+                    value = k_coll * (rvn * rvn + rve * rve) * (_power(ratio, half_q) / _power(time_s[j], p_exponent))
+                    if value > top:
+                        top, top_j = value, j
+            if top > 0.0:
+                out[6, k, i], out[7, k, i] = top, time_s[top_j]
+    return out[0], out[1], out[2], out[3], out[4], out[5], out[6], out[7]

@@ -1,0 +1,85 @@
+"""The compiled CPA/hazard kernel (planner.cpa) against brute force in plain Python and the closed-form CPA."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from colav_explain.geometry import cpa_tcpa
+from colav_explain.planner.cpa import cpa_and_hazard
+
+coord = st.floats(-1500.0, 1500.0, allow_nan=False, allow_infinity=False)
+vel = st.floats(-10.0, 10.0, allow_nan=False, allow_infinity=False)
+TIME = np.arange(241) * 0.5
+K_COLL, P, Q = 0.5, 0.5, 4.0
+
+
+def straight(n, e, vn, ve):
+    return n + vn * TIME, e + ve * TIME
+
+
+def python_hazard(own_n, own_e, own_vn, own_ve, tn, te, tvn, tve, safe_m):
+    """C R at every sample (0 at j = 0 and outside d_safe), with plain floats and loops."""
+    values = [0.0]
+    for j in range(1, len(TIME)):
+        d = math.hypot(tn[j] - own_n[j], te[j] - own_e[j])
+        c = K_COLL * ((own_vn - tvn) ** 2 + (own_ve - tve) ** 2)
+        values.append(c * (safe_m / max(d, 1.0)) ** Q / TIME[j] ** P if d <= safe_m else 0.0)
+    return values
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.tuples(coord, coord, vel, vel), min_size=1, max_size=3),
+       st.lists(st.tuples(coord, coord, vel, vel), min_size=1, max_size=4), st.data())
+def test_kernel_matches_brute_force_and_closed_form(own, targets, data):
+    counted = np.array(data.draw(st.lists(st.booleans(), min_size=len(targets), max_size=len(targets))))
+    safe = np.array([data.draw(st.floats(50.0, 400.0)) for _ in targets])
+    own_tracks = [straight(*o) for o in own]
+    tgt_tracks = [straight(*t) for t in targets]
+    on, oe = np.array([t[0] for t in own_tracks]), np.array([t[1] for t in own_tracks])
+    ovn = np.array([[o[2]] * len(TIME) for o in own])
+    ove = np.array([[o[3]] * len(TIME) for o in own])
+    tn, te = np.array([t[0] for t in tgt_tracks]), np.array([t[1] for t in tgt_tracks])
+    tvn, tve = np.array([t[2] for t in targets]), np.array([t[3] for t in targets])
+    cpa, tcpa, rel_n, rel_e, vn_c, ve_c, hazard, hazard_t = cpa_and_hazard(
+        on, oe, ovn, ove, TIME, tn, te, tvn, tve, safe, counted, K_COLL, P, Q)
+    for k, o in enumerate(own):
+        for i, t in enumerate(targets):
+            d = [math.hypot(tn[i, j] - on[k, j], te[i, j] - oe[k, j]) for j in range(len(TIME))]
+            j = int(np.argmin(d))
+            assert math.isclose(cpa[k, i], d[j], rel_tol=1e-12, abs_tol=1e-9) and tcpa[k, i] == TIME[j]
+            assert math.isclose(rel_n[k, i], tn[i, j] - on[k, j], abs_tol=1e-9)
+            assert math.isclose(rel_e[k, i], te[i, j] - oe[k, j], abs_tol=1e-9)
+            assert (vn_c[k, i], ve_c[k, i]) == (o[2], o[3])
+            # within the sampled window the closed form bounds the sampled CPA from below
+            d_cf, t_cf = (float(x) for x in cpa_tcpa(t[0] - o[0], t[1] - o[1], t[2] - o[2], t[3] - o[3]))
+            assert cpa[k, i] >= d_cf - 1e-6
+            if t_cf <= TIME[-1]:
+                rel_speed = math.hypot(t[2] - o[2], t[3] - o[3])
+                assert cpa[k, i] <= d_cf + rel_speed * 0.25 + 1e-6
+            if counted[i]:
+                values = python_hazard(on[k], oe[k], o[2], o[3], tn[i], te[i], t[2], t[3], safe[i])
+                top = max(values)
+                assert math.isclose(hazard[k, i], top, rel_tol=1e-9, abs_tol=1e-12)
+                if top == 0.0:
+                    assert math.isnan(hazard_t[k, i])
+                else:  # the time of the maximum
+                    assert math.isclose(values[int(round(hazard_t[k, i] / 0.5))], top, rel_tol=1e-9)
+            else:
+                assert hazard[k, i] == 0.0 and math.isnan(hazard_t[k, i])
+
+
+def test_hazard_hand_example():
+    # own ship still at the origin, target 100 m north closing at 5 m/s, d_safe 200 m: at t = 10 s the target
+    # is 50 m off: C = 0.5 * 25, R = (200 / 50)^4 / sqrt(10); the maximum is at the closest sample (t = 20 s, d = 0)
+    # where d is clamped to 1 m: C R = 12.5 * 200^4 / sqrt(20)
+    zeros = np.zeros((1, len(TIME)))
+    tn, te = np.array([100.0 - 5.0 * TIME]), np.zeros((1, len(TIME)))
+    out = cpa_and_hazard(zeros, zeros, zeros, zeros, TIME, tn, te, np.array([-5.0]), np.array([0.0]),
+                         np.array([200.0]), np.array([True]), K_COLL, P, Q)
+    cpa, tcpa, hazard, hazard_t = out[0][0, 0], out[1][0, 0], out[6][0, 0], out[7][0, 0]
+    assert (cpa, tcpa, hazard_t) == (0.0, 20.0, 20.0)
+    assert math.isclose(hazard, 12.5 * 200.0**4 / math.sqrt(20.0), rel_tol=1e-12)
