@@ -15,6 +15,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -49,16 +50,18 @@ _DENSE_PARAMS = SbmpcParams(course_offsets_rad=tuple(math.radians(tenths / 10.0)
 _FIRST_PLAN = """
 import json, time
 w0, c0 = time.perf_counter(), time.process_time()
+import numba
+wn, cn = time.perf_counter(), time.process_time()
 from colav_explain.bench import bench_observation
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.sbmpc import NOMINAL_MEMORY, plan
 w1, c1 = time.perf_counter(), time.process_time()
 plan(bench_observation(1), NOMINAL_MEMORY, SbmpcParams())
 w2, c2 = time.perf_counter(), time.process_time()
-print(json.dumps({"import_wall_s": w1 - w0, "import_cpu_s": c1 - c0, "first_plan_wall_s": w2 - w1,
-                  "first_plan_cpu_s": c2 - c1}))
+print(json.dumps({"numba_import_wall_s": wn - w0, "numba_import_cpu_s": cn - c0, "import_wall_s": w1 - w0,
+                  "import_cpu_s": c1 - c0, "first_plan_wall_s": w2 - w1, "first_plan_cpu_s": c2 - c1}))
 """
-"""Run by a fresh interpreter: the time to import the planner, then to make its first plan."""
+"""Run by a fresh interpreter: the time to import numba, then the planner (numba included), then its first plan."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -114,16 +117,18 @@ def time_calls(name: str, fn: Callable[[], object], repeats: int, warmup: int = 
     return Timing(name, repeats, _spread(cpu), _spread(wall))
 
 
-def _subprocess(args: list[str], cache_dir: str | None) -> tuple[float, str]:
-    """Run a fresh interpreter with this package on its path; its wall time (s) and standard output."""
+def _subprocess(args: list[str], cache_dir: str | None) -> tuple[float, float, str]:
+    """Run a fresh interpreter with this package on its path; its wall and CPU time (s) and standard output."""
     env = dict(os.environ)
     package_root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     env["PYTHONPATH"] = os.pathsep.join(p for p in (package_root, env.get("PYTHONPATH")) if p)
     if cache_dir is not None:
         env["NUMBA_CACHE_DIR"] = cache_dir
-    start = time.perf_counter()
+    before, start = resource.getrusage(resource.RUSAGE_CHILDREN), time.perf_counter()
     done = subprocess.run([sys.executable, *args], env=env, capture_output=True, text=True, check=True)
-    return time.perf_counter() - start, done.stdout
+    wall, after = time.perf_counter() - start, resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
+    return wall, cpu, done.stdout
 
 
 def cold_start(repeats: int) -> dict[str, Any]:
@@ -133,12 +138,13 @@ def cold_start(repeats: int) -> dict[str, Any]:
         samples = []
         for _ in range(repeats if not empty else 1):
             with tempfile.TemporaryDirectory(prefix="colav-numba-") as tmp:
-                wall, stdout = _subprocess(["-c", _FIRST_PLAN], tmp if empty else None)
-            samples.append({"process_wall_s": wall, **json.loads(stdout)})
+                wall, cpu, stdout = _subprocess(["-c", _FIRST_PLAN], tmp if empty else None)
+            samples.append({"process_wall_s": wall, "process_cpu_s": cpu, **json.loads(stdout)})
         out[label] = {key: statistics.median(s[key] for s in samples) for key in samples[0]} | {
             "repeats": len(samples)}
-    runs = [_subprocess(["-m", "colav_explain", "run", "trial-1-head-on"], None)[0] for _ in range(repeats)]
-    out["run_trial_1_wall_s"] = statistics.median(runs)
+    runs = [_subprocess(["-m", "colav_explain", "run", "trial-1-head-on"], None)[:2] for _ in range(max(repeats, 1))]
+    out["run_trial_1"] = {"process_wall_s": statistics.median(r[0] for r in runs),
+                          "process_cpu_s": statistics.median(r[1] for r in runs), "repeats": len(runs)}
     return out
 
 
@@ -183,12 +189,15 @@ def format_report(report: dict[str, Any]) -> str:
                      f"wall {wall['median']:.3g} [{wall['p10']:.3g}, {wall['p90']:.3g}]  (n = {c['repeats']})")
     cold = report["cold_start"]
     if cold is not None:
-        lines.append("cold start of a fresh process, s (wall; CPU in brackets):")
+        lines.append("cold start of a fresh process, s: wall (CPU)")
         for label in ("warm_cache", "empty_cache"):
             x = cold[label]
-            lines.append(f"  {label.replace('_', ' ')}: import {x['import_wall_s']:.2f} ({x['import_cpu_s']:.2f}), "
-                         f"first plan {x['first_plan_wall_s']:.3f} ({x['first_plan_cpu_s']:.3f}), whole process "
-                         f"{x['process_wall_s']:.2f}  (n = {x['repeats']})")
-        lines.append(f"  colav-explain run trial-1-head-on, whole process (warm cache): "
-                     f"{cold['run_trial_1_wall_s']:.2f}")
+            lines.append(f"  {label.replace('_', ' ')}: import numba {x['numba_import_wall_s']:.2f} "
+                         f"({x['numba_import_cpu_s']:.2f}), import the planner with numba {x['import_wall_s']:.2f} "
+                         f"({x['import_cpu_s']:.2f}), first plan {x['first_plan_wall_s']:.3f} "
+                         f"({x['first_plan_cpu_s']:.3f}), whole process {x['process_wall_s']:.2f} "
+                         f"({x['process_cpu_s']:.2f})  (n = {x['repeats']})")
+        x = cold["run_trial_1"]
+        lines.append(f"  colav-explain run trial-1-head-on, whole process (warm cache): {x['process_wall_s']:.2f} "
+                     f"({x['process_cpu_s']:.2f})  (n = {x['repeats']})")
     return "\n".join(lines)

@@ -67,7 +67,7 @@ def test_kernel_matches_brute_force_and_closed_form(own, targets, data):
                 if top == 0.0:
                     assert math.isnan(hazard_t[k, i])
                 else:  # the time of the maximum
-                    assert math.isclose(values[int(round(hazard_t[k, i] / 0.5))], top, rel_tol=1e-9)
+                    assert math.isclose(values[round(float(hazard_t[k, i]) / 0.5)], top, rel_tol=1e-9)
             else:
                 assert hazard[k, i] == 0.0 and math.isnan(hazard_t[k, i])
 
