@@ -151,6 +151,7 @@ def cold_start(repeats: int) -> dict[str, Any]:
 def run_benchmarks(repeats: int = 50, cold_repeats: int = 3) -> dict[str, Any]:
     """Run every benchmark; a JSON-ready report (see :func:`format_report`)."""
     params = SbmpcParams()
+    load_before = os.getloadavg()[0]
     cases = [time_calls(f"plan(), {name}", partial(plan, bench_observation(n), NOMINAL_MEMORY, params), repeats)
              for n, name in ((1, "1 target (head-on)"), (4, "4 targets"))]
     dense = bench_observation(10)
@@ -173,6 +174,7 @@ def run_benchmarks(repeats: int = 50, cold_repeats: int = 3) -> dict[str, Any]:
                   "numpy": numpy.__version__, "numba": numba.__version__, "cpus": os.cpu_count()},
         "cases": [c.to_dict() for c in cases],
         "cold_start": cold_start(cold_repeats) if cold_repeats > 0 else None,
+        "load_average_1min": {"start": load_before, "end": os.getloadavg()[0]},
     }
 
 
@@ -182,6 +184,8 @@ def format_report(report: dict[str, Any]) -> str:
     lines = [f"planner: {s['candidates']} candidates, {s['samples']}-sample horizon at {s['sample_step_s']:g} s, "
              f"rollouts integrated every {s['prediction_step_s']:g} s (Python {s['python']}, numpy {s['numpy']}, "
              f"numba {s['numba']}, {s['cpus']} CPUs)",
+             f"load average (1 min) {report['load_average_1min']['start']:.1f} at the start and "
+             f"{report['load_average_1min']['end']:.1f} at the end, on {s['cpus']} CPUs",
              "per call, ms: CPU time (this thread) median [p10, p90] | wall time median [p10, p90]"]
     for c in report["cases"]:
         cpu, wall = c["cpu_ms"], c["wall_ms"]
