@@ -5,7 +5,7 @@ e = −(N − N_i) sin α + (E − E_i) cos α and the course reference χ_d = �
 The leg switches to the next one when the along-track distance passes (leg length − R_a): the ship
 is within the acceptance radius R_a of the next waypoint or has passed its normal. After the last
 waypoint the last leg is extended. The public functions are vectorised over ships (arrays of leg indices)
-and run the compiled one-ship kernels ``leg_kernel`` and ``guide_kernel`` (numba), which the planner's
+and run the compiled one-ship kernels ``leg_kernel``, ``los_kernel`` and ``guide_kernel`` (numba), which the planner's
 rollout calls directly.
 """
 
@@ -72,16 +72,23 @@ def leg_kernel(start_north_m: Array, start_east_m: Array, cos_angle: Array, sin_
 
 
 @njit(cache=True)
+def los_kernel(route: RouteArrays, north_m: float, east_m: float, leg: int) -> float:
+    """LOS course reference χ_d = α + atan(−e / Δ) (rad) of one ship on leg ``leg``."""
+    start_north_m, start_east_m, angle_rad, _, cos_angle, sin_angle, lookahead_m, _ = route
+    _, cross = leg_kernel(start_north_m, start_east_m, cos_angle, sin_angle, leg, north_m, east_m)
+    return angle_rad[leg] - np.arctan(cross / lookahead_m)
+
+
+@njit(cache=True)
 def guide_kernel(route: RouteArrays, north_m: float, east_m: float, leg: int) -> tuple[float, int]:
     """LOS course reference (rad) and active leg of one ship; ``route`` from :meth:`RouteGeometry.kernel_args`."""
-    start_north_m, start_east_m, angle_rad, length_m, cos_angle, sin_angle, lookahead_m, acceptance_radius_m = route
-    last = angle_rad.shape[0] - 1
-    while True:
-        along, cross = leg_kernel(start_north_m, start_east_m, cos_angle, sin_angle, leg, north_m, east_m)
-        if leg < last and along >= length_m[leg] - acceptance_radius_m:
-            leg += 1
-        else:
-            return angle_rad[leg] - np.arctan(cross / lookahead_m), leg
+    start_north_m, start_east_m, _, length_m, cos_angle, sin_angle, _, acceptance_radius_m = route
+    while leg < length_m.shape[0] - 1:
+        along, _ = leg_kernel(start_north_m, start_east_m, cos_angle, sin_angle, leg, north_m, east_m)
+        if not along >= length_m[leg] - acceptance_radius_m:
+            break
+        leg += 1
+    return los_kernel(route, north_m, east_m, leg), leg
 
 
 @njit(cache=True)
@@ -92,6 +99,14 @@ def _legs_many(route: RouteArrays, north_m: Array, east_m: Array, leg: NDArray[n
         along[k], cross[k] = leg_kernel(start_north_m, start_east_m, cos_angle, sin_angle, leg[k], north_m[k],
                                         east_m[k])
     return along, cross
+
+
+@njit(cache=True)
+def _los_many(route: RouteArrays, north_m: Array, east_m: Array, leg: NDArray[np.int64]) -> Array:
+    course = np.empty(north_m.shape[0])
+    for k in range(north_m.shape[0]):
+        course[k] = los_kernel(route, north_m[k], east_m[k], leg[k])
+    return course
 
 
 @njit(cache=True)
@@ -140,6 +155,6 @@ def update_leg(route: RouteGeometry, north_m: Array | float, east_m: Array | flo
 
 def los_course(route: RouteGeometry, north_m: Array | float, east_m: Array | float,
                leg: NDArray[np.int64] | int) -> Array:
-    """LOS course reference χ_d = α + atan(−e / Δ) (rad) on the active leg."""
-    _, cross = leg_coordinates(route, north_m, east_m, leg)
-    return route.angle_rad[leg] - np.arctan(cross / route.lookahead_m)
+    """LOS course reference χ_d = α + atan(−e / Δ) (rad) on the given leg (no waypoint switching)."""
+    shape, n, e, g = _flat(north_m, east_m, leg)
+    return _los_many(route.kernel_args(), n, e, g).reshape(shape)
