@@ -43,3 +43,17 @@ class ScenarioError(InputError):
 
 class RequestError(InputError):
     """An explanation or API request that cannot be answered (unknown foil, time outside the run...)."""
+
+
+QUOTE_CHARS = 40
+"""Longest part of a value quoted in an error message."""
+
+
+def quote(value: object) -> str:
+    """``repr(value)`` cut to at most :data:`QUOTE_CHARS` characters (``…`` marks a cut), for error messages."""
+    if isinstance(value, dict | list | tuple) and len(value) > 8:
+        return f"a {type(value).__name__} of {len(value)} items"
+    if isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > 128:
+        return f"an integer of about {int(value.bit_length() * 0.30103)} digits"
+    text = repr(value)
+    return text if len(text) <= QUOTE_CHARS else text[:QUOTE_CHARS - 1] + "…"

@@ -6,6 +6,7 @@ fork from any time gives exactly what running on would.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -15,6 +16,7 @@ from numpy.typing import NDArray
 from colav_explain.errors import Problem, ScenarioError
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.sbmpc import NOMINAL_MEMORY, PlannerMemory, PlanResult, is_active, plan
+from colav_explain.scenario.limits import RunSize, cost_problems
 from colav_explain.scenario.model import Scenario
 from colav_explain.sim.state import readonly
 from colav_explain.sim.vessel_models import get_model
@@ -26,7 +28,8 @@ Array = NDArray[np.float64]
 def build_params(scenario: Scenario) -> SbmpcParams:
     """Default planner parameters with the scenario's ``planner`` overrides, checked against the scenario.
 
-    Also checks what only the simulation knows (the vessel model id), so that a scenario this accepts runs.
+    Also checks what only the simulation knows (the vessel model id) and the run's estimated time and
+    memory (``scenario.limits``), so that a scenario this accepts runs, within the stated budget.
     """
     get_model(scenario.own_ship.model, scenario.source)
     params = SbmpcParams().replace(scenario.planner, scenario.source)
@@ -35,7 +38,18 @@ def build_params(scenario: Scenario) -> SbmpcParams:
         raise ScenarioError(Problem(scenario.source, "time_step_s",
                                     f"expected a time step that divides the planner period "
                                     f"({params.period_s:g} s), got {scenario.time_step_s:g} s"))
+    problems = cost_problems(run_size(scenario, params), scenario.source)
+    if problems:
+        raise ScenarioError(problems)
     return params
+
+
+def run_size(scenario: Scenario, params: SbmpcParams) -> RunSize:
+    """The sizes that set the cost of running ``scenario`` with ``params``."""
+    return RunSize(plans=int(scenario.duration_s // params.period_s) + 1,
+                   candidates=len(params.course_offsets_rad) * len(params.speed_factors),
+                   samples=params.n_samples, rollout_steps=math.ceil(params.horizon_s / params.prediction_step_s),
+                   targets=len(scenario.targets), steps=round(scenario.duration_s / scenario.time_step_s))
 
 
 @dataclass(frozen=True, slots=True)

@@ -92,7 +92,7 @@ YAML_CASES = {
     "negative-target-speed": (_set("targets[0].speed_mps", -1.0), "targets[0].speed_mps", "greater than or equal to 0"),
     "negative-route-speed": (_set("own_ship.route.speed_mps", -8.0), "own_ship.route.speed_mps", "greater than 0"),
     "negative-duration": (_set("duration_s", -400), "duration_s", "greater than 0"),
-    "zero-time-step": (_set("time_step_s", 0), "time_step_s", "greater than 0"),
+    "zero-time-step": (_set("time_step_s", 0), "time_step_s", "greater than or equal to 0.01"),
     "one-waypoint": (_set("own_ship.route.waypoints_m", [[0.0, 0.0]]), "own_ship.route.waypoints_m", "at least 2"),
     "repeated-waypoint": (_set("own_ship.route.waypoints_m", [[0.0, 0.0], [0.0, 0.0], [10.0, 0.0]]),
                           "own_ship.route.waypoints_m[1]", "at least 1 m"),

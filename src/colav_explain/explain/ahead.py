@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from colav_explain.errors import Problem, RequestError
 from colav_explain.pipeline import RunRecord, simulate
 from colav_explain.planner.sbmpc import PlanResult
+from colav_explain.scenario.limits import MAX_LOOK_AHEAD_S
 
 DEFAULT_LIMIT_S = 120.0
 """How far ahead the search looks by default (the predicted states are less reliable beyond)."""
@@ -49,8 +50,9 @@ def check_time(run: RunRecord, at_time_s: float) -> None:
 def look_ahead(run: RunRecord, at_time_s: float = 0.0, limit_s: float = DEFAULT_LIMIT_S) -> DecisionPoint:
     """Fork the run at ``at_time_s`` and find the next decision point within ``limit_s``."""
     check_time(run, at_time_s)
-    if not limit_s > 0:
-        raise RequestError(Problem("<request>", "limit_s", f"expected a positive time limit, got {limit_s!r}"))
+    if not 0 < limit_s <= MAX_LOOK_AHEAD_S:
+        raise RequestError(Problem("<request>", "limit_s", f"expected a time limit in (0, {MAX_LOOK_AHEAD_S:g}] s, "
+                                                           f"got {limit_s!r}"))
     index = run.plan_index_at(at_time_s)
     start = run.states[index]
     _, found = simulate(start, run.params, run.scenario.time_step_s, start.world.time_s + limit_s,

@@ -12,7 +12,8 @@ import math
 from dataclasses import dataclass, fields
 from typing import Any
 
-from colav_explain.errors import Problem, ScenarioError
+from colav_explain.errors import Problem, ScenarioError, quote
+from colav_explain.scenario import limits as lim
 
 
 def _deg_range(start: int, stop: int, step: int) -> tuple[float, ...]:
@@ -73,18 +74,7 @@ class SbmpcParams:
     """Below this a ship counts as stationary (no head-on, crossing or overtaking)."""
 
     def __post_init__(self) -> None:
-        problems = []
-        positive = ("period_s", "horizon_s", "sample_step_s", "prediction_step_s", "d_init_m", "d_close_m",
-                    "d_safe_m", "head_on_angle_rad", "overtaking_angle_rad", "q_exponent", "side_deadband_rad")
-        for name in positive:
-            value = getattr(self, name)
-            if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
-                problems.append((name, f"expected a positive finite number, got {value!r}"))
-        for name in ("k_coll", "p_exponent", "kappa", "kappa_tc", "k_p", "k_chi_starboard", "k_chi_port",
-                     "k_dp", "k_dchi_starboard", "k_dchi_port", "moving_speed_mps"):
-            value = getattr(self, name)
-            if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
-                problems.append((name, f"expected a non-negative finite number, got {value!r}"))
+        problems = [*_range_problems(self)]
         offsets, factors = self.course_offsets_rad, self.speed_factors
         if not offsets or any(not math.isfinite(v) or abs(v) > math.pi / 2 + 1e-9 for v in offsets):
             problems.append(("course_offsets_rad", "expected a non-empty list of offsets within ±π/2 rad"))
@@ -96,11 +86,21 @@ class SbmpcParams:
             problems.append(("speed_factors", "expected 1.0 among the factors (the nominal candidate)"))
         if len(set(offsets)) != len(offsets) or len(set(factors)) != len(factors):
             problems.append(("course_offsets_rad", "expected distinct offsets and distinct speed factors"))
+        for name, most in (("course_offsets_rad", lim.MAX_COURSE_OFFSETS), ("speed_factors", lim.MAX_SPEED_FACTORS)):
+            if len(getattr(self, name)) > most:
+                problems.append((name, f"expected at most {most} values, got {len(getattr(self, name))}"))
         if not problems and self.sample_step_s > self.prediction_step_s + 1e-12:
             problems.append(("sample_step_s", "expected sample_step_s <= prediction_step_s"))
         ratio = self.horizon_s / self.sample_step_s if not problems else 0.0
         if abs(ratio - round(ratio)) > 1e-9:
             problems.append(("sample_step_s", f"expected a sample step that divides horizon_s ({self.horizon_s:g} s)"))
+        elif ratio > lim.MAX_SAMPLES:
+            problems.append(("sample_step_s", f"horizon_s / sample_step_s gives {ratio:.0f} samples; expected at "
+                                              f"most {lim.MAX_SAMPLES}"))
+        if not problems and self.horizon_s / self.prediction_step_s > lim.MAX_ROLLOUT_STEPS:
+            problems.append(("prediction_step_s", f"horizon_s / prediction_step_s gives "
+                                                  f"{self.horizon_s / self.prediction_step_s:.0f} rollout steps; "
+                                                  f"expected at most {lim.MAX_ROLLOUT_STEPS}"))
         if problems:
             raise ScenarioError([Problem("<params>", f"planner.{n}", m) for n, m in problems])
 
@@ -129,7 +129,7 @@ class SbmpcParams:
                     continue
                 clean[key] = tuple(float(v) for v in value)
             elif not _is_number(value):
-                problems.append(Problem(source, f"planner.{key}", f"expected a number, got {value!r}"))
+                problems.append(Problem(source, f"planner.{key}", f"expected a number, got {quote(value)}"))
             else:
                 clean[key] = float(value)
         if problems:
@@ -138,6 +138,32 @@ class SbmpcParams:
             return dataclasses.replace(self, **clean)
         except ScenarioError as exc:
             raise ScenarioError([Problem(source, p.key_path, p.message) for p in exc.problems]) from None
+
+
+_M, _A, _S = lim.MAX_DISTANCE_M, lim.MAX_ANGLE_RAD, lim.MAX_SPEED_MPS
+_RANGES: dict[str, tuple[float, float, bool]] = {
+    "period_s": (lim.MIN_PERIOD_S, lim.MAX_PERIOD_S, True), "horizon_s": (0.0, lim.MAX_HORIZON_S, False),
+    "sample_step_s": (lim.MIN_SAMPLE_STEP_S, lim.MAX_PERIOD_S, True),
+    "prediction_step_s": (lim.MIN_PREDICTION_STEP_S, lim.MAX_PERIOD_S, True),
+    "d_init_m": (0.0, _M, False), "d_close_m": (0.0, _M, False), "d_safe_m": (0.0, _M, False),
+    "head_on_angle_rad": (0.0, _A, False), "overtaking_angle_rad": (0.0, _A, False),
+    "side_deadband_rad": (0.0, _A, False), "q_exponent": (0.0, lim.MAX_EXPONENT, False),
+    "p_exponent": (0.0, lim.MAX_EXPONENT, True), "moving_speed_mps": (0.0, _S, True),
+    **{name: (0.0, lim.MAX_WEIGHT, True) for name in ("k_coll", "kappa", "kappa_tc", "k_p", "k_chi_starboard",
+                                                       "k_chi_port", "k_dp", "k_dchi_starboard", "k_dchi_port")},
+}
+"""Allowed range of each scalar parameter: (low, high, low included); the reasons are in ``scenario.limits``."""
+
+
+def _range_problems(params: SbmpcParams) -> list[tuple[str, str]]:
+    problems = []
+    for name, (low, high, closed) in _RANGES.items():
+        value = getattr(params, name)
+        ok = isinstance(value, int | float) and math.isfinite(value) and (value >= low if closed else value > low)
+        if not (ok and value <= high):
+            bracket = "[" if closed else "("
+            problems.append((name, f"expected a number in {bracket}{low:g}, {high:g}], got {quote(value)}"))
+    return problems
 
 
 def _is_number(value: Any) -> bool:

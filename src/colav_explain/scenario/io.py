@@ -1,30 +1,41 @@
 """Read scenario files (YAML with the safe loader, or JSON), validate them strictly, convert units.
 
 Every problem is reported with the file, the key path and what was expected. Degrees are converted
-to radians here and nowhere else in the scenario layer.
+to radians here and nowhere else in the scenario layer. Reading is bounded (:mod:`.limits`): regular
+files only, a size cap, no YAML aliases, a nesting depth, no huge integers, subnormal or non-finite
+numbers; an error quotes at most a short prefix of a value.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import os
+import stat
 from pathlib import Path
 from typing import Annotated, Any
 
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
-from colav_explain.errors import Problem, ScenarioError
+from colav_explain.errors import Problem, ScenarioError, quote
+from colav_explain.scenario import limits as lim
 from colav_explain.scenario.model import OwnShipSpec, Route, Scenario, TargetSpec
+from colav_explain.scenario.safe_yaml import load_yaml
 from colav_explain.units import rad
 
 FORMAT_VERSION = 1
 """The scenario format version this code reads and writes."""
 
-Finite = Annotated[float, Field(strict=True, allow_inf_nan=False)]
-NonNegative = Annotated[float, Field(strict=True, ge=0.0, allow_inf_nan=False)]
-Positive = Annotated[float, Field(strict=True, gt=0.0, allow_inf_nan=False)]
-Point = tuple[Finite, Finite]
+Coordinate = Annotated[float, Field(strict=True, ge=-lim.MAX_POSITION_M, le=lim.MAX_POSITION_M, allow_inf_nan=False)]
+Point = tuple[Coordinate, Coordinate]
+Course = Annotated[float, Field(strict=True, ge=-lim.MAX_COURSE_DEG, le=lim.MAX_COURSE_DEG, allow_inf_nan=False)]
+Speed = Annotated[float, Field(strict=True, ge=0.0, le=lim.MAX_SPEED_MPS, allow_inf_nan=False)]
+RouteSpeed = Annotated[float, Field(strict=True, gt=0.0, le=lim.MAX_SPEED_MPS, allow_inf_nan=False)]
+Distance = Annotated[float, Field(strict=True, gt=0.0, le=lim.MAX_DISTANCE_M, allow_inf_nan=False)]
+Length = Annotated[float, Field(strict=True, gt=0.0, le=lim.MAX_SHIP_LENGTH_M, allow_inf_nan=False)]
+Width = Annotated[float, Field(strict=True, gt=0.0, le=lim.MAX_SHIP_WIDTH_M, allow_inf_nan=False)]
+Name = Annotated[str, Field(min_length=1, max_length=lim.MAX_NAME_CHARS)]
 
 
 class _Strict(BaseModel):
@@ -32,39 +43,39 @@ class _Strict(BaseModel):
 
 
 class _RouteIn(_Strict):
-    waypoints_m: list[Point] = Field(min_length=2)
-    speed_mps: Positive
-    lookahead_m: Positive | None = None
-    acceptance_radius_m: Positive | None = None
+    waypoints_m: list[Point] = Field(min_length=2, max_length=lim.MAX_WAYPOINTS)
+    speed_mps: RouteSpeed
+    lookahead_m: Distance | None = None
+    acceptance_radius_m: Distance | None = None
 
 
 class _OwnShipIn(_Strict):
-    model: str
+    model: Name
     position_m: Point
-    course_deg: Finite
-    speed_mps: NonNegative
+    course_deg: Course
+    speed_mps: Speed
     route: _RouteIn
 
 
 class _TargetIn(_Strict):
-    id: Annotated[str, Field(min_length=1)]
+    id: Name
     position_m: Point
-    course_deg: Finite
-    speed_mps: NonNegative
-    length_m: Positive = 20.0
-    width_m: Positive = 5.0
+    course_deg: Course
+    speed_mps: Speed
+    length_m: Length = 20.0
+    width_m: Width = 5.0
 
 
 class _ScenarioIn(_Strict):
-    format_version: int
-    id: Annotated[str, Field(pattern=r"^[a-z0-9][a-z0-9-]*$")]
-    title: Annotated[str, Field(min_length=1)]
-    description: str = ""
-    duration_s: Positive
-    time_step_s: Positive
+    format_version: Annotated[int, Field(strict=True)]
+    id: Annotated[str, Field(pattern=r"^[a-z0-9][a-z0-9-]*$", max_length=lim.MAX_NAME_CHARS)]
+    title: Annotated[str, Field(min_length=1, max_length=lim.MAX_TITLE_CHARS)]
+    description: Annotated[str, Field(max_length=lim.MAX_TEXT_CHARS)] = ""
+    duration_s: Annotated[float, Field(strict=True, gt=0.0, le=lim.MAX_DURATION_S, allow_inf_nan=False)]
+    time_step_s: Annotated[float, Field(strict=True, ge=lim.MIN_TIME_STEP_S, allow_inf_nan=False)]
     own_ship: _OwnShipIn
-    targets: list[_TargetIn] = Field(default_factory=list)
-    planner: dict[str, Any] = Field(default_factory=dict)
+    targets: list[_TargetIn] = Field(default_factory=list, max_length=lim.MAX_TARGETS)
+    planner: dict[str, Any] = Field(default_factory=dict, max_length=64)
 
     @field_validator("format_version")
     @classmethod
@@ -91,16 +102,30 @@ def _describe(err: Any) -> str:
     if kind == "missing":
         return "required key is missing"
     got = err.get("input")
-    shown = repr(got) if not isinstance(got, dict | list) else type(got).__name__
+    shown = quote(got) if not isinstance(got, dict | list) else type(got).__name__
     return f"{err['msg']} (got {shown})"
 
 
+def _json_number(text: str) -> float | int:
+    if len(text) > 40:
+        raise ValueError(f"number {text[:20]}… has {len(text)} characters; expected at most 40")
+    return int(text) if text.lstrip("-").isdigit() else float(text)
+
+
+def _json_constant(text: str) -> float:
+    raise ValueError(f"{text} is not a number; expected a finite number")
+
+
 def _parse_text(text: str, source: str) -> Any:
+    if len(text) > lim.MAX_FILE_BYTES:
+        raise ScenarioError(Problem(source, "", f"the text has {len(text)} characters; expected at most "
+                                                f"{lim.MAX_FILE_BYTES}"))
     suffix = Path(source).suffix.lower()
     try:
         if suffix == ".json":
-            return json.loads(text, parse_constant=lambda c: float(c))
-        return yaml.safe_load(text)
+            data = json.loads(text, parse_int=_json_number, parse_float=_json_number, parse_constant=_json_constant)
+        else:
+            data = load_yaml(text)
     except json.JSONDecodeError as exc:
         raise ScenarioError(Problem(source, "", f"malformed JSON at line {exc.lineno}, column {exc.colno}: "
                                                f"{exc.msg}")) from None
@@ -109,6 +134,60 @@ def _parse_text(text: str, source: str) -> Any:
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
         what = getattr(exc, "problem", None) or str(exc)
         raise ScenarioError(Problem(source, "", f"malformed YAML{where}: {what}")) from None
+    except RecursionError:
+        raise ScenarioError(Problem(source, "", f"nested too deeply; expected at most {lim.MAX_NESTING_DEPTH} "
+                                                "levels")) from None
+    except ValueError as exc:
+        raise ScenarioError(Problem(source, "", f"unreadable value: {str(exc)[:200]}")) from None
+    problems = value_problems(data, source)
+    if problems:
+        raise ScenarioError(problems)
+    return data
+
+
+def _value_problem(value: Any) -> str | None:
+    """What is wrong with one decoded value, or None."""
+    if value is None or isinstance(value, bool):
+        return None
+    if isinstance(value, int):
+        return None if abs(value) <= lim.MAX_INT_ABS else f"expected an integer of magnitude at most 2**53, got " \
+                                                          f"{quote(value)}"
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            return f"expected a finite number, got {value!r}"
+        if 0.0 < abs(value) < lim.MIN_NORMAL_FLOAT:
+            return f"expected 0 or a number of magnitude at least {lim.MIN_NORMAL_FLOAT:.4g}, got {value!r}"
+        return None
+    if isinstance(value, str):
+        return None if len(value) <= lim.MAX_TEXT_CHARS else (f"expected at most {lim.MAX_TEXT_CHARS} characters, "
+                                                              f"got {len(value)}")
+    if isinstance(value, dict | list):
+        return None
+    return f"expected a number, string, list or mapping, got {type(value).__name__} {quote(value)}"
+
+
+def value_problems(data: Any, source: str, max_problems: int = 20) -> list[Problem]:
+    """Problems of a decoded document's values (depth, key types, numbers, strings), walked without recursion."""
+    problems: list[Problem] = []
+    stack: list[tuple[Any, tuple[int | str, ...]]] = [(data, ())]
+    while stack and len(problems) < max_problems:
+        value, loc = stack.pop()
+        if len(loc) > lim.MAX_NESTING_DEPTH:
+            problems.append(Problem(source, _key_path(loc[:lim.MAX_NESTING_DEPTH]),
+                                    f"nested too deeply; expected at most {lim.MAX_NESTING_DEPTH} levels"))
+            continue
+        message = _value_problem(value)
+        if message is not None:
+            problems.append(Problem(source, _key_path(loc), message))
+        elif isinstance(value, dict):
+            for key, item in value.items():
+                if not isinstance(key, str):
+                    problems.append(Problem(source, _key_path(loc), f"expected string keys, got {quote(key)}"))
+                else:
+                    stack.append((item, (*loc, key)))
+        elif isinstance(value, list):
+            stack.extend((item, (*loc, i)) for i, item in enumerate(value))
+    return problems
 
 
 def _semantic_problems(doc: _ScenarioIn, source: str) -> list[Problem]:
@@ -132,6 +211,11 @@ def _semantic_problems(doc: _ScenarioIn, source: str) -> list[Problem]:
                                     "waypoint repeats the previous one; expected legs at least 1 m long"))
     if doc.time_step_s > doc.duration_s:
         problems.append(Problem(source, "time_step_s", "time step is longer than duration_s"))
+    elif doc.duration_s / doc.time_step_s > lim.MAX_TIME_STEPS:
+        problems.append(Problem(source, "time_step_s", f"duration_s / time_step_s gives "
+                                                       f"{doc.duration_s / doc.time_step_s:.0f} simulation steps; "
+                                                       f"expected at most {lim.MAX_TIME_STEPS} (a longer time "
+                                                       "step or a shorter duration)"))
     return problems
 
 
@@ -172,13 +256,34 @@ def load_scenario_file(path: str | Path) -> Scenario:
     source = str(path)
     if path.suffix.lower() not in {".yaml", ".yml", ".json"}:
         raise ScenarioError(Problem(source, "", "expected a .yaml, .yml or .json scenario file"))
+    return parse_scenario(_parse_text(read_bounded(path), source), source)
+
+
+def read_bounded(path: Path) -> str:
+    """The UTF-8 text of a regular file of at most ``MAX_FILE_BYTES`` (FIFOs, devices, folders refused)."""
+    source = str(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
     except FileNotFoundError:
         raise ScenarioError(Problem(source, "", "no such file")) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ScenarioError(Problem(source, "", f"cannot read the file: {exc}")) from None
-    return parse_scenario(_parse_text(text, source), source)
+    except OSError as exc:
+        raise ScenarioError(Problem(source, "", f"cannot read the file: {exc.strerror}")) from None
+    with os.fdopen(fd, "rb") as f:
+        info = os.fstat(f.fileno())
+        if not stat.S_ISREG(info.st_mode):
+            raise ScenarioError(Problem(source, "", "not a regular file; expected a scenario file"))
+        try:
+            data = f.read(lim.MAX_FILE_BYTES + 1)
+        except OSError as exc:
+            raise ScenarioError(Problem(source, "", f"cannot read the file: {exc.strerror}")) from None
+    if len(data) > lim.MAX_FILE_BYTES:
+        raise ScenarioError(Problem(source, "", f"the file is larger than {lim.MAX_FILE_BYTES} bytes; expected a "
+                                                "scenario file of at most that size"))
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ScenarioError(Problem(source, "", f"not UTF-8 text (byte {exc.start}); expected a UTF-8 "
+                                                "scenario file")) from None
 
 
 def parse_scenario_text(text: str, source: str) -> Scenario:
