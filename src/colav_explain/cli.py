@@ -112,7 +112,7 @@ def _cmd_ask(args: argparse.Namespace) -> int:
 def _cmd_serve(args: argparse.Namespace) -> int:
     from colav_explain.present.web.server import serve
 
-    serve(host=args.host, port=args.port, db_path=args.db, scenario=args.scenario)
+    serve(host=args.host, port=args.port, db_path=args.db, scenario=args.scenario, allow_hosts=tuple(args.allow_host))
     return 0
 
 
@@ -155,6 +155,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--port", type=int, default=8765)
     p.add_argument("--db", default=None, help="SQLite file for decisions and study records")
     p.add_argument("--scenario", default="trial-1-head-on", help="scenario the page opens on")
+    p.add_argument("--allow-host", action="append", default=[], metavar="NAME",
+                   help="also answer requests whose Host header names NAME (default: loopback names and --host)")
     p.set_defaults(func=_cmd_serve)
     p = sub.add_parser("render", help="export a PNG snapshot or a GIF of a run")
     p.add_argument("scenario")

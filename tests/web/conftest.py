@@ -37,7 +37,7 @@ def client_for() -> Callable[[FastAPI], Any]:
     """
     from fastapi.testclient import TestClient
 
-    return lambda app: TestClient(app, raise_server_exceptions=False)
+    return lambda app: TestClient(app, raise_server_exceptions=False, base_url="http://127.0.0.1")
 
 
 @pytest.fixture(scope="session")

@@ -13,6 +13,7 @@ from fastapi import FastAPI
 
 from colav_explain.explain.api import ask_run, explain_run
 from colav_explain.present.web import server
+from colav_explain.present.web.runs import UPLOAD_NAME
 from colav_explain.present.web.server import create_app
 
 if TYPE_CHECKING:
@@ -147,12 +148,18 @@ def test_validate_reports_problems_exactly_as_the_cli(client: TestClient, cli: A
     ("bad.yaml", "id: [unclosed", ""),
     ("bad.json", "{not json", ""),
     ("wrong-name.yaml", variant("other-id"), "id"),
-    ("../escape.yaml", variant("escape"), ""),
-    ("noext", variant("noext"), ""),
 ])
 def test_validate_malformed_inputs(client: TestClient, filename: str, text: str, key: str) -> None:
     r = client.post("/api/scenarios/validate", json={"filename": filename, "text": text})
     assert r.status_code == 200 and r.json()["ok"] is False and key in problems(r)
+
+
+@pytest.mark.parametrize("filename", ["../escape.yaml", "noext", "a/b.yaml"])
+def test_upload_file_name_pattern_is_part_of_the_schema(client: TestClient, filename: str) -> None:
+    schema = client.get("/openapi.json").json()["components"]["schemas"]["ScenarioUpload"]
+    assert schema["properties"]["filename"]["pattern"] == UPLOAD_NAME
+    r = client.post("/api/scenarios/validate", json={"filename": filename, "text": variant("escape")})
+    assert r.status_code == 422 and "filename" in problems(r)
 
 
 def test_upload_runs_keeps_and_returns_the_scenario(app: FastAPI, client: TestClient,

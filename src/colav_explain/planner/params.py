@@ -161,8 +161,9 @@ def _range_problems(params: SbmpcParams) -> list[tuple[str, str]]:
         value = getattr(params, name)
         ok = isinstance(value, int | float) and math.isfinite(value) and (value >= low if closed else value > low)
         if not (ok and value <= high):
-            bracket = "[" if closed else "("
-            problems.append((name, f"expected a number in {bracket}{low:g}, {high:g}], got {quote(value)}"))
+            kind = (("a non-negative" if closed else "a positive") + " number" if low == 0.0
+                    else f"a number of at least {low:g}")
+            problems.append((name, f"expected {kind} of at most {high:g}, got {quote(value)}"))
     return problems
 
 

@@ -113,7 +113,7 @@ def _json_number(text: str) -> float | int:
 
 
 def _json_constant(text: str) -> float:
-    raise ValueError(f"{text} is not a number; expected a finite number")
+    return float(text)  # NaN, Infinity: refused with their key path by _walk
 
 
 def _parse_text(text: str, source: str) -> Any:
@@ -139,9 +139,6 @@ def _parse_text(text: str, source: str) -> Any:
                                                 "levels")) from None
     except ValueError as exc:
         raise ScenarioError(Problem(source, "", f"unreadable value: {str(exc)[:200]}")) from None
-    problems = value_problems(data, source)
-    if problems:
-        raise ScenarioError(problems)
     return data
 
 
@@ -150,7 +147,7 @@ def _value_problem(value: Any) -> str | None:
     if value is None or isinstance(value, bool):
         return None
     if isinstance(value, int):
-        return None if abs(value) <= lim.MAX_INT_ABS else f"expected an integer of magnitude at most 2**53, got " \
+        return None if abs(value) <= lim.MAX_INT_ABS else f"expected a number of magnitude at most 2**53, got " \
                                                           f"{quote(value)}"
     if isinstance(value, float):
         if not math.isfinite(value):
@@ -166,28 +163,33 @@ def _value_problem(value: Any) -> str | None:
     return f"expected a number, string, list or mapping, got {type(value).__name__} {quote(value)}"
 
 
-def value_problems(data: Any, source: str, max_problems: int = 20) -> list[Problem]:
-    """Problems of a decoded document's values (depth, key types, numbers, strings), walked without recursion."""
-    problems: list[Problem] = []
+def _walk(data: Any, source: str, max_problems: int = 20) -> tuple[list[Problem], list[Problem]]:
+    """Problems of a decoded document, walked without recursion: (structure: depth, keys, types; values).
+
+    A structure problem stops validation; value problems (numbers, strings) are reported with the others.
+    """
+    structure: list[Problem] = []
+    values: list[Problem] = []
     stack: list[tuple[Any, tuple[int | str, ...]]] = [(data, ())]
-    while stack and len(problems) < max_problems:
+    while stack and len(structure) + len(values) < max_problems:
         value, loc = stack.pop()
         if len(loc) > lim.MAX_NESTING_DEPTH:
-            problems.append(Problem(source, _key_path(loc[:lim.MAX_NESTING_DEPTH]),
-                                    f"nested too deeply; expected at most {lim.MAX_NESTING_DEPTH} levels"))
+            structure.append(Problem(source, _key_path(loc[:lim.MAX_NESTING_DEPTH]),
+                                     f"nested too deeply; expected at most {lim.MAX_NESTING_DEPTH} levels"))
             continue
         message = _value_problem(value)
         if message is not None:
-            problems.append(Problem(source, _key_path(loc), message))
+            (values if isinstance(value, int | float | str) else structure).append(
+                Problem(source, _key_path(loc), message))
         elif isinstance(value, dict):
             for key, item in value.items():
                 if not isinstance(key, str):
-                    problems.append(Problem(source, _key_path(loc), f"expected string keys, got {quote(key)}"))
+                    structure.append(Problem(source, _key_path(loc), f"expected string keys, got {quote(key)}"))
                 else:
                     stack.append((item, (*loc, key)))
         elif isinstance(value, list):
             stack.extend((item, (*loc, i)) for i, item in enumerate(value))
-    return problems
+    return structure, values
 
 
 def _semantic_problems(doc: _ScenarioIn, source: str) -> list[Problem]:
@@ -237,10 +239,18 @@ def parse_scenario(data: Any, source: str) -> Scenario:
     """Validate an already-decoded document (a dict) and build the :class:`Scenario`."""
     if not isinstance(data, dict):
         raise ScenarioError(Problem(source, "", f"expected a mapping at the top level, got {type(data).__name__}"))
+    structure, values = _walk(data, source)
+    if structure:
+        raise ScenarioError(structure + values)
     try:
         doc = _ScenarioIn.model_validate(data)
     except ValidationError as exc:
-        raise ScenarioError([Problem(source, _key_path(e["loc"]), _describe(e)) for e in exc.errors()]) from None
+        seen = {p.key_path for p in values}
+        schema = [Problem(source, path, _describe(e)) for e in exc.errors()
+                  if (path := _key_path(e["loc"])) not in seen]
+        raise ScenarioError(values + schema) from None
+    if values:
+        raise ScenarioError(values)
     problems = _semantic_problems(doc, source)
     stem = Path(source).stem
     if Path(source).suffix.lower() in {".yaml", ".yml", ".json"} and stem != doc.id:

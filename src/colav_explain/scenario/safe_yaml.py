@@ -25,7 +25,7 @@ class _BoundedLoader(yaml.SafeLoader):
         super().__init__(stream)
         self._depth = 0
 
-    def compose_node(self, parent: yaml.Node | None, index: Any) -> yaml.Node | None:  # type: ignore[override]
+    def compose_node(self, parent: yaml.Node | None, index: Any) -> yaml.Node | None:
         """Compose one node, refusing aliases and nodes nested too deeply."""
         if self.check_event(yaml.AliasEvent):
             mark = self.peek_event().start_mark
@@ -40,12 +40,12 @@ class _BoundedLoader(yaml.SafeLoader):
             self._depth -= 1
 
 
-def _bounded_int(loader: yaml.SafeLoader, node: yaml.Node) -> Any:
+def _bounded_int(loader: yaml.SafeLoader, node: yaml.ScalarNode) -> Any:
     text = str(node.value)
     if len(text) > MAX_NUMBER_CHARS:
         raise ConstructorError(None, None, f"an integer of {len(text)} characters; expected at most "
                                            f"{MAX_NUMBER_CHARS}", node.start_mark)
-    return loader.construct_yaml_int(node)  # type: ignore[arg-type]
+    return loader.construct_yaml_int(node)
 
 
 _BoundedLoader.add_constructor("tag:yaml.org,2002:int", _bounded_int)

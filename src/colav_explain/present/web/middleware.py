@@ -19,7 +19,8 @@ from colav_explain.errors import Problem
 _log = logging.getLogger("colav_explain.web")
 
 
-async def _send_json(send: Send, status: int, document: dict[str, Any]) -> None:
+async def send_json(send: Send, status: int, document: dict[str, Any]) -> None:
+    """Send a whole JSON response (status, content type, length, body)."""
     body = json.dumps(document).encode()
     await send({"type": "http.response.start", "status": status,
                 "headers": [(b"content-type", b"application/json"), (b"content-length", str(len(body)).encode())]})
@@ -33,7 +34,7 @@ def problem_dicts(problems: Iterable[Problem]) -> list[dict[str, str]]:
 
 async def _too_large(send: Send, max_bytes: int) -> None:
     problem = Problem("<request>", "", f"expected a body of at most {max_bytes} bytes")
-    await _send_json(send, 413, {"detail": f"request body larger than {max_bytes} bytes",
+    await send_json(send, 413, {"detail": f"request body larger than {max_bytes} bytes",
                                  "problems": problem_dicts([problem])})
 
 
@@ -96,4 +97,4 @@ class CrashGuardMiddleware:
             _log.exception("internal error in %s %s", scope["method"], scope["path"])
             if started:
                 raise
-            await _send_json(send, 500, {"detail": f"internal error: {type(exc).__name__}", "problems": []})
+            await send_json(send, 500, {"detail": f"internal error: {type(exc).__name__}", "problems": []})

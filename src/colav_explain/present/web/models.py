@@ -6,7 +6,7 @@ from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from colav_explain.present.web.runs import SCENARIO_ID
+from colav_explain.present.web.runs import SCENARIO_ID, UPLOAD_NAME
 from colav_explain.present.web.study import DEFAULT_TRIALS
 
 ScenarioId = Annotated[str, Field(pattern=SCENARIO_ID, description="library or uploaded scenario id")]
@@ -74,7 +74,8 @@ class AskRequest(_Body):
 class ScenarioUpload(_Body):
     """A scenario file's name and text (YAML or JSON, by the name's suffix)."""
 
-    filename: Annotated[str, Field(min_length=1, max_length=200)]
+    filename: Annotated[str, Field(min_length=1, max_length=205, pattern=UPLOAD_NAME,
+                                   description="a bare file name ending in .yaml, .yml or .json")]
     text: Annotated[str, Field(max_length=500_000)]
 
 
@@ -120,3 +121,19 @@ class QuestionnaireRequest(_Body):
     alternatives: FreeText = ""
     timing: FreeText = ""
     comments: FreeText = ""
+
+
+class ProblemOut(BaseModel):
+    """One problem of a request or an uploaded file: where it is and what was expected."""
+
+    source: str
+    key_path: str
+    message: str
+    text: str = Field(description="the line `colav-explain validate` prints")
+
+
+class ErrorResponse(BaseModel):
+    """Every error answer of the API (400, 404, 409, 413, 422, 500, 503)."""
+
+    detail: str
+    problems: list[ProblemOut]

@@ -11,13 +11,14 @@ import re
 import threading
 from collections import OrderedDict
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from colav_explain.errors import Problem, ScenarioError
 from colav_explain.pipeline import RunRecord, build_params, run_scenario
 from colav_explain.present.serialize import dumps, run_dict
 from colav_explain.present.web.store import ConflictError, NotFoundError, Store
+from colav_explain.present.web.workers import WorkerPool
 from colav_explain.scenario.io import load_scenario_file, parse_scenario_text
 from colav_explain.scenario.model import Scenario
 
@@ -25,10 +26,8 @@ SCENARIO_ID = r"^[a-z0-9][a-z0-9-]{0,99}$"
 """Pattern of a scenario id (the scenario format's id pattern, bounded in length)."""
 UPLOAD_NAME = r"^[^/\\\x00]{1,200}\.(ya?ml|json)$"
 """Pattern of an uploaded file's name: a bare name with a scenario suffix."""
-MAX_UPLOAD_DURATION_S = 3600.0
-"""Longest uploaded scenario the server runs (a request must not occupy it for minutes)."""
-MAX_UPLOAD_STEPS = 20_000
-MAX_UPLOAD_TARGETS = 20
+MAX_CACHE_BYTES = 600_000_000
+"""Largest total size of the runs kept in memory (each measured as its pickled size)."""
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -40,6 +39,8 @@ class CachedRun:
     """``run_dict(run)`` as compact JSON, gzip-compressed."""
     origin: str
     """``library`` or ``upload``."""
+    nbytes: int = 0
+    """Approximate memory held (the pickled size of the run plus the document)."""
 
 
 def _not_found(scenario_id: str, known: list[str]) -> NotFoundError:
@@ -57,31 +58,45 @@ def validate_text(filename: str, text: str) -> Scenario:
     return scenario
 
 
-def check_runnable(scenario: Scenario, filename: str) -> None:
-    """Refuse uploaded scenarios too large to run within a request."""
-    problems = []
-    if scenario.duration_s > MAX_UPLOAD_DURATION_S:
-        problems.append(Problem(filename, "duration_s", f"expected at most {MAX_UPLOAD_DURATION_S:g} s for an "
-                                                        f"uploaded scenario, got {scenario.duration_s:g} s"))
-    if scenario.duration_s / scenario.time_step_s > MAX_UPLOAD_STEPS:
-        problems.append(Problem(filename, "time_step_s", f"expected at most {MAX_UPLOAD_STEPS} time steps for an "
-                                                         "uploaded scenario; use a longer time step"))
-    if len(scenario.targets) > MAX_UPLOAD_TARGETS:
-        problems.append(Problem(filename, "targets", f"expected at most {MAX_UPLOAD_TARGETS} targets for an "
-                                                     f"uploaded scenario, got {len(scenario.targets)}"))
-    if problems:
-        raise ScenarioError(problems)
+def _document(run: RunRecord) -> bytes:
+    return gzip.compress(dumps(run_dict(run)).encode(), compresslevel=6)
+
+
+def compute_library_run(path: Path) -> CachedRun:
+    """Load and run a library scenario file (a worker job)."""
+    run = run_scenario(load_scenario_file(path))
+    return CachedRun(run, _document(run), "library")
+
+
+def compute_upload_run(filename: str, text: str, library_ids: list[str]) -> CachedRun:
+    """Validate and run uploaded text; its id must not shadow a library scenario (a worker job)."""
+    scenario = validate_text(filename, text)
+    if scenario.id in library_ids:
+        raise ConflictError(Problem(filename, "id", f"{scenario.id!r} is a library scenario; give the "
+                                                    "uploaded variant another id (and file name)"))
+    run = run_scenario(scenario)
+    return CachedRun(run, _document(run), "upload")
+
+
+def check_text(filename: str, text: str) -> tuple[str, str]:
+    """Id and title of valid uploaded text, or ScenarioError (a worker job)."""
+    scenario = validate_text(filename, text)
+    return scenario.id, scenario.title
 
 
 class RunCache:
-    """Runs by scenario id: each computed once on first request, at most ``max_runs`` kept in memory."""
+    """Runs by scenario id, each computed once (in a worker) on first request.
 
-    def __init__(self, scenario_dir: Path, store: Store, max_runs: int = 6,
-                 runner: Callable[[Scenario], RunRecord] = run_scenario) -> None:
+    At most ``max_runs`` and ``max_bytes`` are kept in memory, the least recently used dropped first.
+    """
+
+    def __init__(self, scenario_dir: Path, store: Store, pool: WorkerPool, max_runs: int = 6,
+                 max_bytes: int = MAX_CACHE_BYTES) -> None:
         self.scenario_dir = scenario_dir
         self.store = store
+        self.pool = pool
         self.max_runs = max_runs
-        self._runner = runner
+        self.max_bytes = max_bytes
         self._runs: OrderedDict[str, CachedRun] = OrderedDict()
         self._locks: dict[str, threading.Lock] = {}
         self._titles: dict[str, str] = {}
@@ -106,12 +121,28 @@ class RunCache:
     def _library_scenario(self, scenario_id: str) -> Scenario:
         return load_scenario_file(self.scenario_dir / f"{scenario_id}.yaml")
 
-    def _scenario(self, scenario_id: str) -> tuple[Scenario, str]:
-        """A known scenario (library first, then uploads) and its origin."""
+    def _run_in_worker(self, scenario_id: str) -> CachedRun:
+        """Compute the run of a known scenario (library first, then uploads) in a worker."""
         if scenario_id in self.library_ids():
-            return self._library_scenario(scenario_id), "library"
+            return self._measured(compute_library_run, self.scenario_dir / f"{scenario_id}.yaml")
         source, text = self.store.upload(scenario_id) or ("", "")
-        return validate_text(source, text), "upload"
+        return self._measured(compute_upload_run, source, text, self.library_ids())
+
+    def _measured(self, job: Callable[..., CachedRun], *args: object) -> CachedRun:
+        cached, nbytes = self.pool.run_sized(job, *args)
+        return replace(cached, nbytes=nbytes)
+
+    @property
+    def nbytes(self) -> int:
+        """Total size of the runs kept."""
+        with self._lock:
+            return sum(c.nbytes for c in self._runs.values())
+
+    def require(self, scenario_id: str) -> None:
+        """Raise NotFoundError unless ``scenario_id`` names a library or uploaded scenario (nothing is run)."""
+        if not (re.fullmatch(SCENARIO_ID, scenario_id) and (scenario_id in self.library_ids()
+                                                            or self.store.upload(scenario_id) is not None)):
+            raise _not_found(scenario_id, self.library_ids() + [u["id"] for u in self.store.uploads()])
 
     def get(self, scenario_id: str) -> CachedRun:
         """The run of a scenario, computed on first use (concurrent first requests wait for one run)."""
@@ -121,36 +152,31 @@ class RunCache:
             if scenario_id in self._runs:
                 self._runs.move_to_end(scenario_id)
                 return self._runs[scenario_id]
-        if scenario_id not in self.library_ids() and self.store.upload(scenario_id) is None:
-            raise _not_found(scenario_id, self.library_ids() + [u["id"] for u in self.store.uploads()])
+        self.require(scenario_id)
         with self._lock:
             lock = self._locks.setdefault(scenario_id, threading.Lock())
         with lock:
             with self._lock:
                 if scenario_id in self._runs:
                     return self._runs[scenario_id]
-            scenario, origin = self._scenario(scenario_id)
-            return self._keep(scenario_id, self._compute(scenario, origin))
-
-    def _compute(self, scenario: Scenario, origin: str) -> CachedRun:
-        run = self._runner(scenario)
-        return CachedRun(run, gzip.compress(dumps(run_dict(run)).encode(), compresslevel=6), origin)
+            return self._keep(scenario_id, self._run_in_worker(scenario_id))
 
     def _keep(self, scenario_id: str, cached: CachedRun) -> CachedRun:
         with self._lock:
             self._runs[scenario_id] = cached
             self._runs.move_to_end(scenario_id)
-            while len(self._runs) > self.max_runs:
+            while len(self._runs) > 1 and (len(self._runs) > self.max_runs
+                                           or sum(c.nbytes for c in self._runs.values()) > self.max_bytes):
                 self._runs.popitem(last=False)
         return cached
 
+    def validate(self, filename: str, text: str) -> tuple[str, str]:
+        """Id and title of valid uploaded text (checked in a worker), or ScenarioError."""
+        return self.pool.run(check_text, filename, text)
+
     def add_upload(self, filename: str, text: str) -> tuple[str, CachedRun]:
-        """Validate, run and keep an uploaded scenario; its id must not shadow a library scenario."""
-        scenario = validate_text(filename, text)
-        check_runnable(scenario, filename)
-        if scenario.id in self.library_ids():
-            raise ConflictError(Problem(filename, "id", f"{scenario.id!r} is a library scenario; give the "
-                                                        "uploaded variant another id (and file name)"))
-        cached = self._compute(scenario, "upload")
+        """Validate, run (in a worker) and keep an uploaded scenario; its id must not shadow a library one."""
+        cached = self._measured(compute_upload_run, filename, text, self.library_ids())
+        scenario = cached.run.scenario
         self.store.save_upload(scenario.id, filename, scenario.title, text)
         return scenario.id, self._keep(scenario.id, cached)
