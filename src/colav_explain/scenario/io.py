@@ -278,10 +278,10 @@ def read_bounded(path: Path) -> str:
         raise ScenarioError(Problem(source, "", "no such file")) from None
     except OSError as exc:
         raise ScenarioError(Problem(source, "", f"cannot read the file: {exc.strerror}")) from None
+    if not stat.S_ISREG(os.fstat(fd).st_mode):
+        os.close(fd)
+        raise ScenarioError(Problem(source, "", "not a regular file; expected a scenario file"))
     with os.fdopen(fd, "rb") as f:
-        info = os.fstat(f.fileno())
-        if not stat.S_ISREG(info.st_mode):
-            raise ScenarioError(Problem(source, "", "not a regular file; expected a scenario file"))
         try:
             data = f.read(lim.MAX_FILE_BYTES + 1)
         except OSError as exc:

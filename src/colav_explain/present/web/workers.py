@@ -23,7 +23,9 @@ from colav_explain.errors import InputError, Problem, RequestError
 T = TypeVar("T")
 
 TIME_LIMIT_S = 60.0
-"""Wall-clock (and CPU) time a job may take."""
+"""CPU time a job may take (``RLIMIT_CPU``; the largest valid scenario needs about a quarter of it)."""
+WALL_LIMIT_S = 300.0
+"""Wall-clock time after which a job is killed (a loaded machine stretches CPU time; a hang uses none)."""
 MEMORY_LIMIT_BYTES = 1_500_000_000
 """Address space a job may add to what the forked process starts with."""
 PRELOAD = ["colav_explain.pipeline", "colav_explain.present.serialize", "colav_explain.present.web.runs"]
@@ -71,9 +73,9 @@ class WorkerPool:
     """Run functions in limited worker processes; ``run`` blocks its (request) thread until the result."""
 
     def __init__(self, max_running: int = 2, max_waiting: int = 6, time_limit_s: float = TIME_LIMIT_S,
-                 memory_bytes: int = MEMORY_LIMIT_BYTES) -> None:
+                 memory_bytes: int = MEMORY_LIMIT_BYTES, wall_limit_s: float = WALL_LIMIT_S) -> None:
         self.max_running, self.max_waiting = max_running, max_waiting
-        self.time_limit_s, self.memory_bytes = time_limit_s, memory_bytes
+        self.time_limit_s, self.memory_bytes, self.wall_limit_s = time_limit_s, memory_bytes, wall_limit_s
         self._slots = threading.BoundedSemaphore(max_running)
         self._admitted = 0
         self._lock = threading.Lock()
@@ -105,7 +107,7 @@ class WorkerPool:
         process.start()
         sender.close()
         try:
-            data = receiver.recv_bytes() if receiver.poll(self.time_limit_s) else None
+            data = receiver.recv_bytes() if receiver.poll(self.wall_limit_s) else None
         except EOFError:
             data = None
         finally:
@@ -115,7 +117,7 @@ class WorkerPool:
             process.join()
         if data is None:
             raise JobLimitError(Problem("<request>", "", f"the run stopped at the server's limit of "
-                                                         f"{self.time_limit_s:g} s or "
+                                                         f"{self.time_limit_s:g} s CPU, {self.wall_limit_s:g} s or "
                                                          f"{self.memory_bytes / 1e9:.1f} GB (exit code "
                                                          f"{process.exitcode}); reduce the scenario's size"))
         outcome = pickle.loads(data)

@@ -196,7 +196,7 @@ export class TargetTable {
         <td>${escapeHtml(s.situation)}${escapeHtml(rule)}</td></tr>`;
     }).join("");
     this.table.innerHTML = `<thead><tr>${head}</tr></thead><tbody>${body || `<tr><td colspan="9" class="muted">no targets</td></tr>`}</tbody>`;
-    if (focused) this.table.querySelector(`[data-testid="${focused}"]`)?.focus();
+    if (focused) this.table.querySelector(`[data-testid="${CSS.escape(focused)}"]`)?.focus();
     return danger;
   }
 }
