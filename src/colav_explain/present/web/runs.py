@@ -26,6 +26,8 @@ SCENARIO_ID = r"^[a-z0-9][a-z0-9-]{0,99}$"
 """Pattern of a scenario id (the scenario format's id pattern, bounded in length)."""
 UPLOAD_NAME = r"^[^/\\\x00]{1,200}\.(ya?ml|json)$"
 """Pattern of an uploaded file's name: a bare name with a scenario suffix."""
+INLINE_TEXT_CHARS = 20_000
+"""Uploaded text up to this length is validated in the request's thread (parsing it takes milliseconds)."""
 MAX_CACHE_BYTES = 600_000_000
 """Largest total size of the runs kept in memory (each measured as its pickled size)."""
 
@@ -171,7 +173,9 @@ class RunCache:
         return cached
 
     def validate(self, filename: str, text: str) -> tuple[str, str]:
-        """Id and title of valid uploaded text (checked in a worker), or ScenarioError."""
+        """Id and title of valid uploaded text, or ScenarioError; a long text is parsed in a worker."""
+        if len(text) <= INLINE_TEXT_CHARS:
+            return check_text(filename, text)
         return self.pool.run(check_text, filename, text)
 
     def add_upload(self, filename: str, text: str) -> tuple[str, CachedRun]:
