@@ -72,6 +72,10 @@ class SbmpcParams:
     """A target this close to right ahead (or astern) is on neither side for the transitional cost."""
     moving_speed_mps: float = 0.25
     """Below this a ship counts as stationary (no head-on, crossing or overtaking)."""
+    stand_on_may_act_tcpa_s: float = 120.0
+    """Rule 17(a)(ii): a stand-on own ship may act alone once the straight-line TCPA is this short."""
+    stand_on_must_act_tcpa_s: float = 60.0
+    """Rule 17(b): below this straight-line TCPA the stand-on own ship must act."""
 
     def __post_init__(self) -> None:
         problems = [*_range_problems(self)]
@@ -149,6 +153,8 @@ _RANGES: dict[str, tuple[float, float, bool]] = {
     "head_on_angle_rad": (0.0, _A, False), "overtaking_angle_rad": (0.0, _A, False),
     "side_deadband_rad": (0.0, _A, False), "q_exponent": (0.0, lim.MAX_EXPONENT, False),
     "p_exponent": (0.0, lim.MAX_EXPONENT, True), "moving_speed_mps": (0.0, _S, True),
+    "stand_on_may_act_tcpa_s": (0.0, lim.MAX_HORIZON_S, False),
+    "stand_on_must_act_tcpa_s": (0.0, lim.MAX_HORIZON_S, False),
     **{name: (0.0, lim.MAX_WEIGHT, True) for name in ("k_coll", "kappa", "kappa_tc", "k_p", "k_chi_starboard",
                                                        "k_chi_port", "k_dp", "k_dchi_starboard", "k_dchi_port")},
 }
