@@ -25,7 +25,7 @@ from colav_explain.pipeline import build_params, run_size
 from colav_explain.scenario import limits
 from colav_explain.scenario.io import parse_scenario
 from colav_explain.scenario.library import library_dir
-from variants import base_doc, doc_with, maximal_docs, set_key, with_targets
+from variants import BASE_ID, base_doc, doc_with, maximal_docs, set_key, with_targets
 
 YAML_HEAD = "format_version: 1\nid: {id}\ntitle: t\nduration_s: 100\ntime_step_s: 0.5\n"
 
@@ -226,3 +226,9 @@ def test_mutated_library_files_end_in_exit_0_or_2_and_validated_ones_run(tmp_pat
             assert_bounded(run_cli(command, path.name, cwd=tmp_path), allowed=(0,))
     else:
         assert_bounded(run_cli("run", path.name, cwd=tmp_path), allowed=(2,))
+
+
+def test_the_look_ahead_of_an_explanation_is_bounded(tmp_path: Path) -> None:
+    outcome = run_cli("explain", BASE_ID, "--limit", "1e12", cwd=tmp_path)
+    assert_bounded(outcome, allowed=(2,))
+    assert "limit_s" in outcome.stderr and "600" in outcome.stderr, outcome.describe()
