@@ -107,8 +107,8 @@ def _describe(err: Any) -> str:
 
 
 def _json_number(text: str) -> float | int:
-    if len(text) > 40:
-        raise ValueError(f"number {text[:20]}… has {len(text)} characters; expected at most 40")
+    if len(text) > lim.MAX_NUMBER_CHARS:
+        raise ValueError(f"number {text[:20]}… has {len(text)} characters; expected at most {lim.MAX_NUMBER_CHARS}")
     return int(text) if text.lstrip("-").isdigit() else float(text)
 
 

@@ -17,6 +17,8 @@ MAX_FILE_BYTES = 1_000_000
 """Largest scenario file read (the server's request body limit is the same)."""
 MAX_NESTING_DEPTH = 16
 """Deepest nesting of mappings and lists (the format itself needs 4)."""
+MAX_NUMBER_CHARS = 40
+"""Longest number written in a file (2**53 has 16 digits), checked before it is converted."""
 MAX_INT_ABS = 2**53
 """Largest integer magnitude (every integer up to it is exact as a float)."""
 MIN_NORMAL_FLOAT = 2.2250738585072014e-308

@@ -12,10 +12,7 @@ import yaml
 from yaml.composer import ComposerError
 from yaml.constructor import ConstructorError
 
-from colav_explain.scenario.limits import MAX_NESTING_DEPTH
-
-MAX_NUMBER_CHARS = 40
-"""Longest integer written in a file (2**53 has 16 digits)."""
+from colav_explain.scenario.limits import MAX_NESTING_DEPTH, MAX_NUMBER_CHARS
 
 
 class _BoundedLoader(yaml.SafeLoader):
