@@ -74,8 +74,9 @@ MIN_PREDICTION_STEP_S = 0.5
 """Shortest integration step of the own-ship rollouts."""
 MAX_ROLLOUT_STEPS = 600
 """Most integration steps per rollout (``horizon_s / prediction_step_s``)."""
-MAX_COURSE_OFFSETS = 37
-"""Most candidate course offsets (every 5° over ±90°)."""
+MAX_COURSE_OFFSETS = 361
+"""Most candidate course offsets (every 0.5° over ±90°: dense decision spaces; the run cost estimate bounds
+the product of candidates, samples and targets)."""
 MAX_SPEED_FACTORS = 11
 """Most candidate speed factors (every 0.1 over [0, 1])."""
 MAX_WEIGHT = 1.0e6
