@@ -111,12 +111,12 @@ class TrialRequest(_Body):
 class QuestionnaireRequest(_Body):
     """The ratings Q1-Q6 and the free-text answers."""
 
-    q1: Rating
-    q2: Rating
-    q3: Rating
-    q4: Rating
-    q5: Rating
-    q6: Rating
+    q1: Rating | None = Field(..., description="null: not answered")
+    q2: Rating | None = Field(...)
+    q3: Rating | None = Field(...)
+    q4: Rating | None = Field(...)
+    q5: Rating | None = Field(...)
+    q6: Rating | None = Field(...)
     alternatives: FreeText = ""
     timing: FreeText = ""
     comments: FreeText = ""

@@ -89,14 +89,28 @@ class Store:
     # decisions -------------------------------------------------------------------------------------
 
     def add_decision(self, record: dict[str, Any]) -> dict[str, Any]:
-        """Store an accept/decline decision; returns it with its ``id`` and ``created_at``."""
+        """Store an accept/decline decision, one per decision point and client; returns the stored record.
+
+        Idempotent by decision point: repeating the stored decision returns the stored record; a
+        different decision for a decision point already decided is a ConflictError.
+        """
         row = {"created_at": _now(), **record, "foil": json.dumps(record.get("foil"))}
         cols = ("created_at", "client_id", "scenario_id", "decision_time_s", "at_time_s", "decision",
                 "characteristic", "foil", "comment")
         with self._connect() as conn:
-            cur = conn.execute(f"INSERT INTO decisions ({','.join(cols)}) VALUES ({','.join('?' * len(cols))})",
-                               [row.get(c) for c in cols])
-        return {"id": cur.lastrowid, "created_at": row["created_at"], **record}
+            conn.execute("BEGIN IMMEDIATE")
+            stored = conn.execute("SELECT * FROM decisions WHERE scenario_id = ? AND decision_time_s = ? AND "
+                                  "client_id IS ? ORDER BY id LIMIT 1",
+                                  (record["scenario_id"], record["decision_time_s"], record.get("client_id"))).fetchone()
+            if stored is None:
+                cur = conn.execute(f"INSERT INTO decisions ({','.join(cols)}) VALUES ({','.join('?' * len(cols))})",
+                                   [row.get(c) for c in cols])
+                return {"id": cur.lastrowid, "created_at": row["created_at"], **record}
+        if stored["decision"] != record["decision"]:
+            raise ConflictError(_problem("decision_time_s", f"the decision point t = {stored['decision_time_s']:g} s "
+                                                            f"was already answered ({stored['decision']} at "
+                                                            f"{stored['created_at']}); one decision per decision point"))
+        return {**dict(stored), "foil": json.loads(stored["foil"]) if stored["foil"] else None}
 
     def decisions(self, scenario_id: str | None = None, client_id: str | None = None) -> list[dict[str, Any]]:
         """Stored decisions, oldest first, optionally for one scenario and one client."""

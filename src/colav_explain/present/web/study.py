@@ -31,16 +31,20 @@ FREE_TEXT = dict(zip(FREE_TEXT_KEYS, (
 """The free-text questions of the semi-structured interview."""
 
 
+NOT_ANSWERED = "not answered"
+"""How the CSV shows a rating the participant left unanswered (stored as NULL)."""
+
+
 def questionnaire() -> dict[str, Any]:
     """The questionnaire as the page shows it."""
     return {"scale": {"min": 0, "max": 10, "neutral": 5}, "questions": QUESTIONS, "free_text": FREE_TEXT}
 
 
 def export_csv(sessions: list[dict[str, Any]]) -> str:
-    """One row per session: participant, each trial's decision, the ratings and the free-text answers."""
+    """One row per session: participant, each trial's decision and reason, the ratings and the free-text answers."""
     n_trials = max((len(s["trials"]) for s in sessions), default=len(DEFAULT_TRIALS))
     trial_cols = [f"trial_{i + 1}_{field}" for i in range(n_trials)
-                  for field in ("scenario_id", "decision", "decision_time_s", "at_time_s")]
+                  for field in ("scenario_id", "decision", "decision_time_s", "at_time_s", "comment")]
     header = ["session_id", "participant", "created_at", *trial_cols, "questionnaire_at",
               *QUESTION_KEYS, *FREE_TEXT_KEYS]
     out = io.StringIO()
@@ -50,10 +54,11 @@ def export_csv(sessions: list[dict[str, Any]]) -> str:
         row: dict[str, Any] = {"session_id": s["session_id"], "participant": s["participant"],
                                "created_at": s["created_at"]}
         for r in s["results"]:
-            for field in ("scenario_id", "decision", "decision_time_s", "at_time_s"):
+            for field in ("scenario_id", "decision", "decision_time_s", "at_time_s", "comment"):
                 row[f"trial_{r['position'] + 1}_{field}"] = r[field]
         answers = s["questionnaire"] or {}
         row["questionnaire_at"] = answers.get("created_at")
-        row.update({k: answers.get(k) for k in (*QUESTION_KEYS, *FREE_TEXT_KEYS)})
+        row.update({k: answers.get(k) for k in FREE_TEXT_KEYS})
+        row.update({k: (NOT_ANSWERED if answers and answers.get(k) is None else answers.get(k)) for k in QUESTION_KEYS})
         writer.writerow(row)
     return out.getvalue()

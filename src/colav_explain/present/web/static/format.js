@@ -1,12 +1,18 @@
-// Navigator formatting: metres (NM from one mile), knots, three-digit degrees, seconds.
-// The same conventions as the explanation engine's vocabulary, so tables and texts agree.
+// Navigator formatting: distances in NM and cables (metres as an option), knots, three-digit degrees,
+// seconds, and maneuvers worded from the own ship's heading. Pure functions (unit-tested in the browser).
 
 const KNOT_MPS = 1852 / 3600;
+export const NM_M = 1852;
+export const CABLE_M = 185.2;
+/** Distance units offered by the page: "nm" (NM from one mile, cables below) or "m" (metres). */
+export const DISTANCE_UNITS = ["nm", "m"];
 
-export function distance(m) {
+/** A distance for display: NM/cables by default (IEC 62288 practice), metres with unit "m". */
+export function distance(m, unit = "nm") {
   if (m == null || !Number.isFinite(m)) return "–";
-  if (m >= 1852) return `${+(m / 1852).toFixed(2)} NM`;
-  return `${Math.round(m)} m`;
+  if (unit === "m") return m >= NM_M ? `${+(m / NM_M).toFixed(2)} NM` : `${Math.round(m)} m`;
+  if (m >= NM_M) return `${(m / NM_M).toFixed(2)} NM`;
+  return `${(m / CABLE_M).toFixed(1)} cbl`;
 }
 
 export function metres(m) {
@@ -14,11 +20,11 @@ export function metres(m) {
 }
 
 export function speed(mps) {
-  return mps == null ? "–" : `${(mps / KNOT_MPS).toFixed(1)} kn`;
+  return mps == null || !Number.isFinite(mps) ? "–" : `${(mps / KNOT_MPS).toFixed(1)} kn`;
 }
 
 export function bearing(deg) {
-  if (deg == null) return "–";
+  if (deg == null || !Number.isFinite(deg)) return "–";
   const d = ((Math.round(deg) % 360) + 360) % 360;
   return `${String(d).padStart(3, "0")}°`;
 }
@@ -27,6 +33,36 @@ export function offset(deg) {
   const d = Math.round(deg);
   if (d === 0) return "0°";
   return `${Math.abs(d)}° ${d > 0 ? "stbd" : "port"}`;
+}
+
+/** Signed turn (degrees, + starboard) from `headingDeg` to `courseDeg`, in (-180, 180]. */
+export function turnDeg(headingDeg, courseDeg) {
+  const d = (((courseDeg - headingDeg) % 360) + 360) % 360;
+  return d > 180 ? d - 360 : d;
+}
+
+/** Rate of turn for display: "5.0°/min stbd", "0°/min". */
+export function rateOfTurn(degPerMin) {
+  if (degPerMin == null || !Number.isFinite(degPerMin)) return "–";
+  if (Math.abs(degPerMin) < 0.05) return "0°/min";
+  return `${Math.abs(degPerMin).toFixed(1)}°/min ${degPerMin > 0 ? "stbd" : "port"}`;
+}
+
+/**
+ * A maneuver worded from the own ship's heading: "starboard 45° → 045°", "hold heading 045°",
+ * the nominal "follow route → 327°" (with its turn, "follow route: port 48° → 327°") unless it holds
+ * the heading; a speed change appended ("…, slow to 7.8 kn", "stop"). Turns under 1° hold the heading.
+ */
+export function maneuverLabel({ role, headingDeg, courseDeg, speedFactor = 1, speedMps = null }) {
+  const turn = Math.round(turnDeg(headingDeg, courseDeg));
+  const course = bearing(courseDeg);
+  let words;
+  if (turn === 0) words = `hold heading ${course}`;
+  else words = `${turn > 0 ? "starboard" : "port"} ${Math.abs(turn)}° → ${course}`;
+  if (role === "nominal") words = turn === 0 ? `follow route, hold heading ${course}` : `follow route: ${words}`;
+  if (speedFactor <= 0) return `${words}, stop`;
+  if (speedFactor < 1) return `${words}, slow to ${speedMps == null ? `×${speedFactor}` : speed(speedMps)}`;
+  return words;
 }
 
 export function duration(s) {
@@ -38,6 +74,13 @@ export function duration(s) {
   return `${sign}${Math.floor(a / 60)} min ${String(a % 60).padStart(2, "0")} s`;
 }
 
+/** "in 20 s", "now" (within half a second), "5 s ago": counted from the playback clock. */
+export function countdown(leadS) {
+  if (leadS > 0.5) return `in ${duration(leadS)}`;
+  if (leadS > -0.5) return "now";
+  return `${duration(-leadS)} ago`;
+}
+
 export function clockTime(s) {
   const a = Math.max(0, s);
   const m = Math.floor(a / 60);
@@ -46,4 +89,26 @@ export function clockTime(s) {
 
 export function escapeHtml(text) {
   return String(text).replace(/[&<>"']/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;", "'": "&#39;" })[c]);
+}
+
+const STAGE_WORDS = {
+  "17(a)(i)": "stand-on, Rule 17(a)(i): keeps course and speed",
+  "17(a)(ii)": "stand-on, Rule 17(a)(ii): may act alone",
+  "17(b)": "stand-on, Rule 17(b): must act to avoid collision",
+};
+
+/**
+ * Why a target is shown as it is (null when assessed with nothing to add): a hazard the CAS has not
+ * assessed yet, or a target that is neither assessed nor a hazard. `factCpaM` is the CPA along the
+ * proposed maneuver, `assessRangeM` the planner's assessment range d_init.
+ */
+export function targetNote(situation, factCpaM, assessRangeM, unit = "nm") {
+  if (situation.assessed) return STAGE_WORDS[situation.stand_on_stage] ?? null;
+  if (situation.hazard_only) {
+    const passes = factCpaM == null ? "" : ` — passes ${distance(factCpaM, unit)} on the proposed maneuver`;
+    return `not yet assessed by the CAS${passes}`;
+  }
+  if (situation.tcpa_s < 0) return "not assessed: past its CPA, opening";
+  if (situation.range_m > assessRangeM) return `not assessed: beyond the CAS's ${distance(assessRangeM, unit)} range, no hazard`;
+  return "not assessed: no candidate passes it within its safety distance";
 }

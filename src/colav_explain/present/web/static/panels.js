@@ -1,7 +1,7 @@
 // The right-hand panels: the action table with its explanation boxes (top) and the target table
 // (bottom), both rebuilt only when their data change; the countdown follows the clock.
 
-import { bearing, duration, escapeHtml, metres, offset, speed } from "./format.js";
+import { bearing, countdown, distance, duration, escapeHtml, maneuverLabel, rateOfTurn, speed } from "./format.js";
 import { targetClass } from "./map.js";
 
 const ROLE_LABELS = { fact: "Proposed", nominal: "Nominal", requested: "Requested" };
@@ -10,94 +10,129 @@ function swatch(role) {
   return `<svg class="swatch line-${role}" width="34" height="10" aria-hidden="true"><line x1="2" y1="5" x2="32" y2="5"/><circle cx="9" cy="5" r="2"/><circle cx="25" cy="5" r="2"/></svg>`;
 }
 
-function maneuverWords(entry) {
-  if (entry.maneuver) return entry.maneuver;
-  const turn = Math.round(entry.course_offset_deg) === 0 ? "hold course" : offset(entry.course_offset_deg);
-  return entry.speed_factor >= 1 ? turn : `${turn}, speed ×${entry.speed_factor}`;
-}
-
 function roleLabel(entry, labels) {
   if (entry.role !== "alternative") return escapeHtml(ROLE_LABELS[entry.role] || entry.role);
   return `Alternative<span class="characteristic">${escapeHtml(labels[entry.characteristic] || entry.characteristic)}</span>`;
 }
 
-export class ActionPanel {
-  constructor(root, { onDecision, labels }) {
+/** Course (°) and speed (m/s) of a plan's candidate: the autopilot references plus its offsets. */
+export function candidateOrder(plan, candidate) {
+  return { courseDeg: (plan.course_ref_deg + candidate.course_offset_deg + 360) % 360, speedMps: plan.speed_ref_mps * candidate.speed_factor };
+}
+
+/**
+ * The decision head (always shown, explanations or not): the alarm indicator, the own ship's
+ * heading, COG, SOG and rate of turn, the maneuver in force, the next decision point's countdown
+ * and Accept / Decline (Decline asks why before it is stored).
+ */
+export class DecisionHead {
+  constructor(root, { onDecision, onAck }) {
     this.root = root;
-    this.labels = labels;
-    this.countdown = root.querySelector("[data-testid=decision-countdown]");
-    this.body = root.querySelector("[data-testid=action-body]");
-    this.decisionBox = root.querySelector("[data-testid=decision-box]");
-    this.status = root.querySelector("[data-testid=decision-status]");
-    root.querySelector("[data-testid=decision-accept]").addEventListener("click", () => onDecision("accept"));
-    root.querySelector("[data-testid=decision-decline]").addEventListener("click", () => onDecision("decline"));
-    this._key = null;
-    this._decisionTime = null;
-    this._triggered = false;
+    const q = (id) => root.querySelector(`[data-testid=${id}]`);
+    this.el = {
+      alarm: q("alarm-indicator"), hdg: q("own-hdg"), cog: q("own-cog"), sog: q("own-sog"), rot: q("own-rot"),
+      inForce: q("in-force"), countdown: q("decision-countdown"), box: q("decision-box"), status: q("decision-status"),
+      accept: q("decision-accept"), decline: q("decision-decline"), reason: q("decline-reason"), reasonText: q("decline-reason-text"),
+    };
+    const after = (fn) => (ev) => {
+      ev.currentTarget.blur(); // a button never keeps focus: Space and Enter stay transport keys
+      fn();
+    };
+    this.el.accept.addEventListener("click", after(() => onDecision("accept", null)));
+    this.el.decline.addEventListener("click", after(() => this._askWhy()));
+    q("decline-confirm").addEventListener("click", after(() => {
+      const why = this.el.reasonText.value.trim();
+      this.el.reason.hidden = true;
+      onDecision("decline", why || null);
+    }));
+    q("decline-cancel").addEventListener("click", after(() => { this.el.reason.hidden = true; }));
+    this.el.alarm.addEventListener("click", (ev) => {
+      const ack = ev.target.closest("[data-ack]");
+      if (ack) onAck(ack.dataset.ack);
+    });
+    this._stamp = null;
   }
 
-  /** Show an explanation (or, with `explanation` null, the plan in force and why nothing is explained). */
-  show(explanation, plan, note) {
-    const key = explanation ? JSON.stringify([explanation.requested_at_s, explanation.decision_time_s, explanation.text]) : `plan:${plan.time_s}:${note}`;
-    if (key === this._key) return;
-    this._key = key;
-    this._triggered = Boolean(explanation?.triggered);
-    this._decisionTime = explanation ? explanation.decision_time_s : null;
-    const rows = [];
-    if (explanation) {
-      rows.push(this._row(explanation.fact, null));
-      for (const foil of [...explanation.foils, ...(explanation.unavailable || [])]) rows.push(this._row(foil, foil.text));
-    } else {
-      const fact = plan.candidates[plan.chosen_index];
-      const nominal = plan.candidates[plan.nominal_index];
-      rows.push(this._row({ role: "fact", ...fact, course_deg: plan.course_ref_deg + fact.course_offset_deg, speed_mps: plan.speed_ref_mps * fact.speed_factor }, null));
-      rows.push(this._row({ role: "nominal", ...nominal, course_deg: plan.course_ref_deg, speed_mps: plan.speed_ref_mps * nominal.speed_factor }, null));
-      rows.push(`<tr><td colspan="4"><div class="note" data-testid="explanation-note">${escapeHtml(note)}</div></td></tr>`);
-    }
-    this.body.innerHTML = rows.join("");
-    this.decisionBox.hidden = !this._triggered;
+  _askWhy() {
+    this.el.reason.hidden = false;
+    this.el.reasonText.value = "";
+    this.el.reasonText.focus();
   }
 
-  _row(entry, text) {
-    const role = entry.role;
-    const available = entry.available !== false;
-    const cells = available
-      ? `<td>${escapeHtml(maneuverWords(entry))}</td><td class="num">${bearing(entry.course_deg)}</td><td class="num">${speed(entry.speed_mps)}</td>`
-      : `<td colspan="3" class="muted">no candidate has this characteristic</td>`;
-    const head = `<tr class="action-row row-${role}" data-testid="action-${role}"><th scope="row">${swatch(role)} ${roleLabel(entry, this.labels)}</th>${cells}</tr>`;
-    if (text === null) return head;
-    return `${head}<tr class="explanation-row"><td colspan="4"><div class="explanation tint-${role}" data-testid="explanation-${role}">${escapeHtml(text)}</div></td></tr>`;
-  }
-
-  /** The countdown to the decision point, every frame. */
-  tick(time) {
-    if (this._decisionTime === null) {
-      this.countdown.textContent = "Plan in force";
-      return;
-    }
-    if (!this._triggered) {
-      this.countdown.textContent = "No avoidance maneuver ahead: following the autopilot";
-      return;
-    }
-    const lead = this._decisionTime - time;
-    const when = lead > 0.5 ? `in ${duration(lead)}` : lead > -0.5 ? "now" : `${duration(-lead)} ago`;
-    this.countdown.textContent = `Decision point t = ${this._decisionTime} s · ${when}`;
+  /** Every frame: own-ship data, countdown; the rest when `stamp` changes. */
+  render({ stamp, time, nav, inForce, inForceWords, dp, decided, alarms, acked, unit }) {
+    this.el.hdg.textContent = bearing(nav.headingDeg);
+    this.el.cog.textContent = bearing(nav.cogDeg);
+    this.el.sog.textContent = speed(nav.sogMps);
+    this.el.rot.textContent = rateOfTurn(nav.rotDegPerMin);
+    this.el.countdown.textContent = dp === undefined ? "none ahead: the CAS follows the autopilot"
+      : `t = ${dp} s · ${countdown(dp - time)}`;
+    if (stamp === this._stamp) return;
+    this._stamp = stamp;
+    this.el.inForce.textContent = `${inForceWords} (since t = ${inForce.time_s} s)`;
+    this.el.box.hidden = dp === undefined;
+    this.el.accept.disabled = this.el.decline.disabled = Boolean(decided);
+    if (decided) this.el.reason.hidden = true;
+    this.el.status.textContent = decided
+      ? `${decided.decision === "accept" ? "Accepted" : "Declined"} at t = ${Number(decided.at_time_s).toFixed(1)} s.`
+      : dp === undefined ? "" : "Awaiting your decision.";
+    this.el.alarm.hidden = alarms.length === 0;
+    this.el.alarm.innerHTML = alarms.length === 0 ? "" : `<strong>⚠ CPA/TCPA alarm</strong> ${alarms.map((s) =>
+      `<span class="alarm-item">${escapeHtml(s.target_id)}: CPA ${escapeHtml(distance(s.cpa_m, unit))} in ${escapeHtml(duration(s.tcpa_s))}${acked.has(s.target_id) ? " (acknowledged)"
+        : ` <button type="button" class="ack" data-ack="${escapeHtml(s.target_id)}" data-testid="alarm-ack-${escapeHtml(s.target_id)}">ACK</button>`}</span>`).join(" ")}`;
   }
 
   setStatus(text) {
-    this.status.textContent = text;
+    this.el.status.textContent = text;
+  }
+}
+
+/** The action table: the decision point's maneuvers worded from the heading, each foil's box under its row. */
+export class ActionPanel {
+  constructor(root, { labels }) {
+    this.root = root;
+    this.labels = labels;
+    this.body = root.querySelector("[data-testid=action-body]");
+    this._stamp = null;
+  }
+
+  /**
+   * `rows`: [{entry (role, course_deg, speed_mps, speed_factor, available, text)}], worded from
+   * `headingDeg` (the own ship's heading at the decision point); `note` when nothing is explained.
+   */
+  render({ stamp, rows, headingDeg, note }) {
+    if (stamp === this._stamp) return;
+    this._stamp = stamp;
+    const html = rows.map((entry) => this._row(entry, headingDeg));
+    if (note) html.push(`<tr><td colspan="4"><div class="note" data-testid="explanation-note">${escapeHtml(note)}</div></td></tr>`);
+    this.body.innerHTML = html.join("");
+  }
+
+  _row(entry, headingDeg) {
+    const role = entry.role;
+    const available = entry.available !== false;
+    const words = available ? maneuverLabel({ role, headingDeg, courseDeg: entry.course_deg, speedFactor: entry.speed_factor, speedMps: entry.speed_mps }) : "";
+    const cells = available
+      ? `<td data-testid="maneuver-${role}">${escapeHtml(words)}</td><td class="num">${bearing(entry.course_deg)}</td><td class="num">${speed(entry.speed_mps)}</td>`
+      : `<td colspan="3" class="muted">no candidate has this characteristic</td>`;
+    const head = `<tr class="action-row row-${role}" data-testid="action-${role}"><th scope="row">${swatch(role)} ${roleLabel(entry, this.labels)}</th>${cells}</tr>`;
+    if (!entry.text) return head;
+    return `${head}<tr class="explanation-row"><td colspan="4"><div class="explanation tint-${role}" data-testid="explanation-${role}">${escapeHtml(entry.text)}</div></td></tr>`;
   }
 }
 
 const COLUMNS = [
-  ["id", "ID"], ["range_m", "Rng"], ["bearing_deg", "Brg"], ["course_deg", "COG"], ["speed_mps", "SOG"],
-  ["cpa_m", "CPA"], ["tcpa_s", "TCPA"], ["situation", "Situation · rule"],
+  ["id", "ID", "target and its colour"], ["range_m", "Rng", "range"], ["bearing_deg", "Brg", "true bearing"],
+  ["course_deg", "COG", "course over ground"], ["speed_mps", "SOG", "speed over ground"],
+  ["cpa_m", "CPA", "ARPA CPA: both ships holding course and speed"], ["tcpa_s", "TCPA", "time to that CPA"],
+  ["cas_cpa_m", "CPA CAS", "CPA along the CAS's proposed maneuver at the next decision point"],
 ];
 
 function sortValue(row, key) {
   if (key === "id") return row.target_id;
   if (key === "situation") return row.situation;
   if ((key === "cpa_m" || key === "tcpa_s") && row.tcpa_s < 0) return Infinity; // past CPA: last
+  if (key === "cas_cpa_m") return row.cas_cpa_m ?? Infinity;
   return row[key];
 }
 
@@ -116,8 +151,8 @@ export class TargetTable {
       if (ack) return onAck(ack.dataset.ack);
       const th = ev.target.closest("th[data-sort]");
       if (th) return this._sortBy(th.dataset.sort);
-      const tr = ev.target.closest("tr[data-target]");
-      if (tr) onSelect(tr.dataset.target);
+      const tr = ev.target.closest("tr[data-target], tr[data-situation-of]");
+      if (tr) onSelect(tr.dataset.target ?? tr.dataset.situationOf);
     });
     this.table.addEventListener("keydown", (ev) => {
       if (ev.key !== "Enter" && ev.key !== " ") return;
@@ -133,7 +168,6 @@ export class TargetTable {
     });
     this._last = null;
     this._stamp = null;
-    this._danger = new Set();
   }
 
   get limits() {
@@ -145,30 +179,22 @@ export class TargetTable {
     this.tcpaInput.value = tcpaS;
   }
 
-  /** Targets breaking both limits (ARPA CPA/TCPA alarm). */
-  dangerous(situations) {
-    const { cpaM, tcpaS } = this.limits;
-    return new Set(situations.filter((s) => s.cpa_m < cpaM && s.tcpa_s >= 0 && s.tcpa_s < tcpaS).map((s) => s.target_id));
-  }
-
   _sortBy(key) {
     this.sort = { key, dir: this.sort.key === key ? -this.sort.dir : 1 };
-    if (this._last) this.render(...this._last);
+    this._stamp = null;
+    if (this._last) this.render(this._last);
   }
 
   /**
-   * Rebuild the table when its data, sort, limits, acknowledgements, selection or layer toggles change;
-   * returns the dangerous ids. `hidden`: ids whose prediction, vector and past track are hidden.
+   * Rebuild the table when `stamp` changes. `rows`: the plan in force's situations, each with
+   * `cas_cpa_m` (along the proposed maneuver) and `note` (why it is shown as it is, or null).
    */
-  render(situations, targets, acked, selected, hidden = new Set()) {
-    const { cpaM, tcpaS } = this.limits;
-    const stamp = [situations, acked.size, selected, this.sort.key, this.sort.dir, cpaM, tcpaS, [...hidden].sort().join(",")];
-    if (this._stamp && stamp.every((v, i) => v === this._stamp[i])) return this._danger;
+  render(frame) {
+    const { stamp, rows: situations, targets, acked, selected, hidden, dangerous, unit } = frame;
+    if (stamp === this._stamp) return;
     this._stamp = stamp;
-    this._last = [situations, targets, acked, selected, hidden];
+    this._last = frame;
     const focused = this.table.contains(document.activeElement) ? document.activeElement.dataset.testid : null;
-    const danger = this.dangerous(situations);
-    this._danger = danger;
     const { key, dir } = this.sort;
     const rows = [...situations].sort((a, b) => {
       const va = sortValue(a, key);
@@ -176,9 +202,9 @@ export class TargetTable {
       const primary = typeof va === "string" ? va.localeCompare(vb) : va - vb;
       return (primary || a.range_m - b.range_m) * (primary ? dir : 1);
     });
-    const head = `<th class="toggle-cell" title="Show the target's prediction, vector and past track"><span aria-hidden="true">◉</span><span class="sr-only">shown</span></th>` + COLUMNS.map(([k, label]) => {
+    const head = `<th class="toggle-cell" title="Show the target's prediction, vector and past track"><span aria-hidden="true">◉</span><span class="sr-only">shown</span></th>` + COLUMNS.map(([k, label, title]) => {
       const mark = k === key ? (dir > 0 ? " ▲" : " ▼") : "";
-      return `<th data-sort="${k}" data-testid="sort-${k}" tabindex="0" aria-sort="${k === key ? (dir > 0 ? "ascending" : "descending") : "none"}">${label}${mark}</th>`;
+      return `<th data-sort="${k}" data-testid="sort-${k}" tabindex="0" title="${escapeHtml(title)}" aria-sort="${k === key ? (dir > 0 ? "ascending" : "descending") : "none"}">${label}${mark}</th>`;
     }).join("");
     const body = rows.map((s) => {
       const id = escapeHtml(s.target_id);
@@ -186,18 +212,21 @@ export class TargetTable {
       const toggle = `<input type="checkbox" class="layer-toggle" data-toggle="${id}" data-testid="target-toggle-${id}"${shown ? " checked" : ""}
         title="Show ${id}'s prediction, vector and past track" aria-label="Show ${id}'s prediction, vector and past track">`;
       const index = targets.findIndex((t) => t.id === s.target_id);
-      const isDanger = danger.has(s.target_id);
-      const flag = isDanger ? `<span class="danger-flag" title="dangerous: CPA and TCPA below the limits" data-testid="danger-${escapeHtml(s.target_id)}">⚠</span>${acked.has(s.target_id) ? "" : `<button class="ack" data-ack="${escapeHtml(s.target_id)}" data-testid="ack-${escapeHtml(s.target_id)}" title="Acknowledge the alarm">ACK</button>`}` : "";
-      const rule = s.rule ? ` · R${s.rule} ${s.role}` : "";
+      const isDanger = dangerous.has(s.target_id);
+      const flag = isDanger ? `<span class="danger-flag" title="dangerous: CPA and TCPA below the limits" data-testid="danger-${id}">⚠</span>${acked.has(s.target_id) ? "" : `<button type="button" class="ack" data-ack="${id}" data-testid="ack-${id}" title="Acknowledge the alarm">ACK</button>`}` : "";
+      const hazard = s.hazard_only ? `<span class="hazard-flag" title="a hazard the CAS has not assessed yet" data-testid="hazard-${id}">◆</span>` : "";
+      const situation = s.assessed ? `${s.situation}${s.rule ? ` · R${s.rule} ${s.role}` : ""}` : "not assessed";
       const isSelected = selected === s.target_id;
-      return `<tr data-target="${id}" data-testid="target-row-${id}" tabindex="0" aria-selected="${isSelected}" class="${isDanger ? "danger" : ""}${isSelected ? " selected" : ""}${s.assessed ? "" : " irrelevant"}${shown ? "" : " layers-hidden"}">
-        <td class="toggle-cell">${toggle}</td><td><span class="chip ${targetClass(index)}"></span>${escapeHtml(s.target_id)}${flag}</td><td>${metres(s.range_m)}</td><td>${bearing(s.bearing_deg)}</td>
-        <td>${bearing(s.course_deg)}</td><td>${speed(s.speed_mps)}</td><td>${metres(s.cpa_m)}</td><td>${s.tcpa_s < 0 ? "past" : duration(s.tcpa_s)}</td>
-        <td>${escapeHtml(s.situation)}${escapeHtml(rule)}</td></tr>`;
+      const note = s.note ? ` · <span class="row-note" data-testid="target-note-${id}">${escapeHtml(s.note)}</span>` : "";
+      const cls = [isDanger && "danger", isSelected && "selected", !s.assessed && !s.hazard_only && "irrelevant", s.hazard_only && "unassessed-hazard", !shown && "layers-hidden"].filter(Boolean).join(" ");
+      return `<tr data-target="${id}" data-testid="target-row-${id}" tabindex="0" aria-selected="${isSelected}" class="${cls}">
+        <td class="toggle-cell">${toggle}</td><td class="id-cell"><span class="chip ${targetClass(index)}"></span>${id}${hazard}${flag}</td><td>${distance(s.range_m, unit)}</td><td>${bearing(s.bearing_deg)}</td>
+        <td>${bearing(s.course_deg)}</td><td>${speed(s.speed_mps)}</td><td data-testid="target-cpa-${id}">${distance(s.cpa_m, unit)}</td><td>${s.tcpa_s < 0 ? "past" : duration(s.tcpa_s)}</td>
+        <td data-testid="target-cas-cpa-${id}">${distance(s.cas_cpa_m, unit)}</td></tr>
+        <tr class="situation-row ${cls}" data-situation-of="${id}"><td></td><td colspan="${COLUMNS.length}" class="situation-cell" data-testid="target-situation-${id}">${escapeHtml(situation)}${note}</td></tr>`;
     }).join("");
-    this.table.innerHTML = `<thead><tr>${head}</tr></thead><tbody>${body || `<tr><td colspan="9" class="muted">no targets</td></tr>`}</tbody>`;
+    this.table.innerHTML = `<thead><tr>${head}</tr></thead><tbody>${body || `<tr><td colspan="${COLUMNS.length + 1}" class="muted">no targets</td></tr>`}</tbody>`;
     if (focused) this.table.querySelector(`[data-testid="${focused}"]`)?.focus();
-    return danger;
   }
 }
 
@@ -221,7 +250,7 @@ export class TargetDetail {
   }
 
   /** `situation` from the plan in force, `display` the map's displayed plan (its lines carry measures). */
-  render(situation, target, index, display) {
+  render(situation, target, index, display, unit = "nm") {
     if (!situation) {
       if (this._key !== null) {
         this._key = null;
@@ -231,7 +260,7 @@ export class TargetDetail {
       return;
     }
     const lines = display.lines.map((l) => [l.role, l.characteristic, l.measures?.targets?.find((m) => m.id === situation.target_id)]);
-    const key = JSON.stringify([situation, display.time, lines, target?.length_m]);
+    const key = JSON.stringify([situation, display.time, lines, target?.length_m, unit]);
     if (key === this._key) return;
     this._key = key;
     const id = escapeHtml(situation.target_id);
@@ -240,20 +269,20 @@ export class TargetDetail {
     const measures = lines.filter(([, , m]) => m).map(([role, characteristic, m]) => {
       const label = `CPA ${LINE_LABELS[role] || role}${role === "alternative" && characteristic ? ` (${characteristic})` : ""}`;
       const tcpa = m.tcpa_s < 0 ? "past" : `in ${duration(m.tcpa_s)}`;
-      return dataRow(label, `${metres(m.cpa_m)} · ${tcpa}`, `target-detail-cpa-${role}`);
+      return dataRow(label, `${distance(m.cpa_m, unit)} · ${tcpa}`, `target-detail-cpa-${role}`);
     }).join("");
     this.root.innerHTML = `
       <h3><span class="chip ${targetClass(index)}"></span><span data-testid="target-detail-id">${id}</span>
         <span class="muted">selected target${target ? ` · length ${Math.round(target.length_m)} m` : ""}</span>
         <button type="button" class="close" data-testid="target-detail-close" title="Deselect ${id}" aria-label="Deselect ${id}">×</button></h3>
       <dl class="detail-grid">
-        ${dataRow("Range", metres(s.range_m), "target-detail-range")}
+        ${dataRow("Range", distance(s.range_m, unit), "target-detail-range")}
         ${dataRow("Bearing", bearing(s.bearing_deg), "target-detail-bearing")}
         ${dataRow("COG", bearing(s.course_deg), "target-detail-cog")}
         ${dataRow("SOG", speed(s.speed_mps), "target-detail-sog")}
-        ${dataRow("CPA", metres(s.cpa_m), "target-detail-cpa")}
+        ${dataRow("CPA", distance(s.cpa_m, unit), "target-detail-cpa")}
         ${dataRow("TCPA", s.tcpa_s < 0 ? "past" : duration(s.tcpa_s), "target-detail-tcpa")}
-        ${dataRow("Situation", s.situation, "target-detail-situation")}
+        ${dataRow("Situation", s.assessed ? s.situation : `not assessed (${s.situation} by geometry)`, "target-detail-situation")}
         ${dataRow("Rule", rule, "target-detail-rule")}
         ${dataRow("Own role", s.role || "none", "target-detail-role")}
       </dl>

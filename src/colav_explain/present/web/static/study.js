@@ -37,7 +37,7 @@ export class Study {
       this.submit();
     });
     this.el.fields.addEventListener("input", (ev) => {
-      if (ev.target.type === "range") ev.target.nextElementSibling.textContent = ev.target.value;
+      if (ev.target.type === "range") this._mark(ev.target, true);
       localStorage.setItem(DRAFT_KEY, JSON.stringify(this._answers()));
     });
   }
@@ -54,17 +54,24 @@ export class Study {
     const { questions, free_text: free, scale } = this.spec;
     const sliders = Object.entries(questions).map(([k, q]) => `
       <label class="question"><span>${k.toUpperCase()}) ${escapeHtml(q)}</span>
-        <span class="slider"><span class="end">${scale.min}</span><input type="range" name="${k}" min="${scale.min}" max="${scale.max}" step="1" value="${scale.neutral}" data-testid="${k}"><output>${scale.neutral}</output><span class="end">${scale.max}</span></span>
+        <span class="slider"><span class="end">${scale.min}</span><input type="range" name="${k}" min="${scale.min}" max="${scale.max}" step="1" value="${scale.neutral}" data-testid="${k}" data-answered="false" aria-valuetext="not answered"><output data-testid="${k}-value">not answered</output><span class="end">${scale.max}</span></span>
       </label>`);
     const texts = Object.entries(free).map(([k, q]) => `
       <label class="question"><span>${escapeHtml(q)}</span><textarea name="${k}" rows="2" maxlength="5000" data-testid="free-${k}"></textarea></label>`);
     this.el.fields.innerHTML = [...sliders, ...texts].join("");
   }
 
+  /** A rating counts as answered once moved; until then it is sent as null ("not answered"). */
+  _mark(input, answered) {
+    input.dataset.answered = String(answered);
+    input.nextElementSibling.textContent = answered ? input.value : "not answered";
+    input.setAttribute("aria-valuetext", answered ? input.value : "not answered");
+  }
+
   _answers() {
     const out = {};
     for (const input of this.el.fields.querySelectorAll("input, textarea")) {
-      out[input.name] = input.type === "range" ? Number(input.value) : input.value;
+      out[input.name] = input.type === "range" ? (input.dataset.answered === "true" ? Number(input.value) : null) : input.value;
     }
     return out;
   }
@@ -72,9 +79,9 @@ export class Study {
   _restoreDraft() {
     const draft = JSON.parse(localStorage.getItem(DRAFT_KEY) || "{}");
     for (const input of this.el.fields.querySelectorAll("input, textarea")) {
-      if (draft[input.name] === undefined) continue;
+      if (draft[input.name] === undefined || draft[input.name] === null) continue;
       input.value = draft[input.name];
-      if (input.type === "range") input.nextElementSibling.textContent = input.value;
+      if (input.type === "range") this._mark(input, true);
     }
   }
 
@@ -110,9 +117,9 @@ export class Study {
   }
 
   /** Record the current trial's decision and move on. */
-  async record(decision, decisionTime, atTime) {
+  async record(decision, decisionTime, atTime, comment = null) {
     this.session = await api.addTrial(this.session.session_id, {
-      scenario_id: this.trialScenario, decision, decision_time_s: decisionTime, at_time_s: atTime,
+      scenario_id: this.trialScenario, decision, decision_time_s: decisionTime, at_time_s: atTime, comment,
     });
     await this._advance();
   }
@@ -148,7 +155,7 @@ export class Study {
     localStorage.removeItem(DRAFT_KEY);
     this.el.submit.hidden = true;
     this.el.done.hidden = false;
-    this.el.done.innerHTML = `Thank you. Your answers are stored. <a href="/api/study/export.csv" data-testid="export-csv" download>Export all sessions (CSV)</a> · <button type="button" data-testid="questionnaire-close">Close</button>`;
+    this.el.done.innerHTML = `Thank you. Your answers are stored. <button type="button" data-testid="questionnaire-close">Close</button>`;
     $(this.el.done, "questionnaire-close").addEventListener("click", () => this.el.form.close());
     this._end();
   }

@@ -16,11 +16,19 @@ export const SHORTCUTS = [
   ["G", "guard ring"],
   ["P", "next palette"],
   ["F", "fit the map"],
+  ["H", "north-up / head-up"],
+  ["U", "NM and cables / metres"],
   ["?", "this help"],
 ];
 
 function $(root, id) {
   return root.querySelector(`[data-testid=${id}]`);
+}
+
+/** True for the elements where keys type text (the shortcuts are ignored there). */
+export function isTextInput(el) {
+  if (!el?.matches) return false;
+  return el.isContentEditable || el.matches("textarea, input:not([type]), input[type=text], input[type=number], input[type=search]");
 }
 
 export class Transport {
@@ -47,7 +55,12 @@ export class Transport {
       clock.pause();
       clock.seek(t);
     });
-    this.el.speed.addEventListener("change", () => clock.setRate(Number(this.el.speed.value)));
+    this.el.scrub.addEventListener("change", () => this.el.scrub.blur());
+    this.el.speed.addEventListener("change", () => {
+      clock.setRate(Number(this.el.speed.value));
+      this.el.speed.blur();
+    });
+    root.addEventListener("click", (ev) => ev.target.closest("button")?.blur()); // buttons never keep focus
     this.keys = {
       " ": () => clock.toggle(),
       ArrowLeft: (ev) => clock.step(-(ev.shiftKey ? dt() : period())),
@@ -67,20 +80,23 @@ export class Transport {
       g: actions.toggleGuardRing,
       p: actions.nextPalette,
       f: actions.fit,
+      h: actions.toggleOrientation,
+      u: actions.toggleUnit,
       "?": actions.help,
     };
-    document.addEventListener("keydown", (ev) => this._key(ev));
+    window.addEventListener("keydown", (ev) => this._key(ev), { capture: true });
   }
 
+  /** Transport keys act wherever focus is, except while typing in a text field (or Space on a checkbox). */
   _key(ev) {
     const t = ev.target;
     if (ev.ctrlKey || ev.metaKey || ev.altKey || t.closest?.("dialog")) return;
-    if (t.matches?.("textarea, select, input:not([type=range])")) return;
-    if (t.matches?.("input[type=range]") && ev.key !== " ") return;
-    if (t.matches?.("button") && (ev.key === " " || ev.key === "Enter")) return;
+    if (isTextInput(t)) return;
+    if (ev.key === " " && t.matches?.("input[type=checkbox]")) return;
     const fn = this.keys[ev.key.length === 1 ? ev.key.toLowerCase() : ev.key];
     if (!fn) return;
     ev.preventDefault();
+    ev.stopPropagation();
     fn(ev);
   }
 
