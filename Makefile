@@ -18,8 +18,11 @@ $(STAMP): pyproject.toml | $(BIN)/python
 	$(BIN)/python -m pip install --quiet -e .
 	touch $@
 
+# axe-core (accessibility checks in the browser tests) from npm into the venv; injected by Playwright,
+# never fetched at run time.
 $(TEST_STAMP): pyproject.toml $(STAMP)
 	$(BIN)/python -m pip install --quiet -e '.[test]'
+	npm install --silent --no-audit --no-fund --prefix $(VENV)/axe axe-core@4
 	touch $@
 
 # Debian's chromium for the browser tests (Playwright drives it; no browser is downloaded).

@@ -298,6 +298,20 @@ def test_bad_decisions(client: TestClient, change: dict[str, Any], status: int) 
     assert client.post("/api/decisions", json=body).status_code == status
 
 
+def test_one_decision_per_decision_point_and_client(client: TestClient, app: Any) -> None:
+    body = {"scenario_id": TRIAL_1, "decision_time_s": 105, "decision": "decline", "client_id": "once-client",
+            "comment": "call TS1 first"}
+    first = client.post("/api/decisions", json=body)
+    again = client.post("/api/decisions", json=body)
+    assert first.status_code == again.status_code == 201 and again.json()["id"] == first.json()["id"]
+    other = client.post("/api/decisions", json={**body, "decision": "accept"})
+    assert other.status_code == 409 and "decision_time_s" in problems(other) and "one decision" in other.text
+    elsewhere = client.post("/api/decisions", json={**body, "decision": "accept", "client_id": "other-client"})
+    assert elsewhere.status_code == 201
+    stored = [d for d in app.state.store.decisions(TRIAL_1, "once-client") if d["decision_time_s"] == 105]
+    assert [(d["decision"], d["comment"]) for d in stored] == [("decline", "call TS1 first")]
+
+
 # --- study ---------------------------------------------------------------------------------------
 
 def _answers(**change: Any) -> dict[str, Any]:
@@ -326,6 +340,21 @@ def test_study_session_trials_questionnaire_and_csv(client: TestClient) -> None:
     assert csv.headers["content-type"].startswith("text/csv")
     row = next(line for line in csv.text.splitlines() if line.startswith(sid))
     assert ",P1," in row and ",decline," in row and "a minute ahead" in row
+
+
+def test_unanswered_ratings_are_stored_as_not_answered(client: TestClient) -> None:
+    sid = client.post("/api/study/sessions", json={"participant": "P-na", "trials": [TRIAL_1]}).json()["session_id"]
+    client.post(f"/api/study/sessions/{sid}/trials", json={"scenario_id": TRIAL_1, "decision": "decline",
+                                                            "decision_time_s": 95, "comment": "would call first"})
+    done = client.post(f"/api/study/sessions/{sid}/questionnaire", json=_answers(q2=None, q5=None))
+    assert done.status_code == 201 and done.json()["questionnaire"]["q2"] is None
+    import csv as csvlib
+    import io as iolib
+
+    rows = list(csvlib.DictReader(iolib.StringIO(client.get("/api/study/export.csv").text)))
+    row = next(r for r in rows if r["session_id"] == sid)
+    assert row["q2"] == row["q5"] == "not answered" and row["q1"] == "8"
+    assert row["trial_1_comment"] == "would call first"
 
 
 @pytest.mark.parametrize(("answers", "key"), [

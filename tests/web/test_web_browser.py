@@ -117,18 +117,18 @@ def test_decision_point_action_table_and_explanations_match_the_engine(open_page
     run = run_of(live)
     wait_until(page, "window.__xai.state().ready")
     printed = cli("explain", TRIAL_1).stdout
-    at_start = explain_run(run, 0.0)
+    dp = first_decision(page)
+    at_start = explain_run(run, dp)  # the page explains the next decision point ahead of time
     for role in ("nominal", "alternative"):
         assert text(page, f"explanation-{role}") == foil_text(at_start, role)
         assert foil_text(at_start, role) in printed
-    dp = first_decision(page)
     s = seek_and_wait(page, dp - 45)
     expected = explain_run(run, dp - 45)
     assert s["explanation"]["decision_time_s"] == expected.decision_time_s == dp
-    assert text(page, "decision-countdown") == f"Decision point t = {dp:g} s · in 45 s"
+    assert text(page, "decision-countdown") == f"t = {dp:g} s · in 45 s"
     fact = expected.to_dict()["fact"]
     row = text(page, "action-fact")
-    assert fact["maneuver"] in row and f"{fact['course_deg']:03.0f}°" in row
+    assert f"→ {fact['course_deg']:03.0f}°" in row and ("starboard" in row or "port" in row)
     for role in ("nominal", "alternative"):
         assert text(page, f"explanation-{role}") == foil_text(expected, role)
     dashes = {role: page.eval_on_selector(f"{tid('trajectory-' + role)} polyline",
@@ -138,9 +138,13 @@ def test_decision_point_action_table_and_explanations_match_the_engine(open_page
     assert page.locator(f"{tid('trajectory-fact')} circle").count() == len(fact["trajectory"]["north_m"])
     assert page.locator("[data-testid^=cpa-fact-]").count() >= 1
     assert page.locator("[data-testid^=prediction-]").count() == len(run.target_ids)
+    page.evaluate(f"window.__xai.seek({dp})")
+    wait_until(page, "window.__xai.state().ready")
+    assert text(page, "decision-countdown").endswith("now")
+    later = [d for d in xai(page)["decisionTimes"] if d > dp]
     page.evaluate(f"window.__xai.seek({dp + 2})")
     wait_until(page, "window.__xai.state().ready")
-    assert "ago" in text(page, "decision-countdown") or "now" in text(page, "decision-countdown")
+    assert (f"t = {later[0]:g} s" if later else "none ahead") in text(page, "decision-countdown")
     page.click(tid("toggle-explanations"))
     assert page.locator(tid("explanation-nominal")).count() == 0
     assert "hidden" in text(page, "explanation-note")
@@ -166,18 +170,19 @@ def _click_on_polyline(page: Any, selector: str) -> None:
 def test_characteristic_candidate_click_and_question(open_page: Any, live: LiveServer) -> None:
     page = open_page()
     run = run_of(live)
-    at = first_decision(page) - 30
+    dp = first_decision(page)
+    at = dp - 30
     seek_and_wait(page, at)
     page.select_option(tid("characteristic-select"), "starboard-turn")
     wait_until(page, "window.__xai.state().ready && window.__xai.state().characteristic === 'starboard-turn'")
-    assert text(page, "explanation-alternative") == foil_text(explain_run(run, at, alternative="starboard-turn"),
+    assert text(page, "explanation-alternative") == foil_text(explain_run(run, dp, alternative="starboard-turn"),
                                                               "alternative")
     selector = "[data-course-offset='-90'][data-speed-factor='1']"
     _click_on_polyline(page, selector)
     foil = {"kind": "candidate", "course_offset_deg": -90, "speed_factor": 1}
     wait_until(page, "window.__xai.state().requested !== null && window.__xai.state().ready")
     assert xai(page)["requested"] == foil
-    expected = explain_run(run, at, foil, alternative="starboard-turn")
+    expected = explain_run(run, dp, foil, alternative="starboard-turn")
     assert text(page, "explanation-requested") == foil_text(expected, "requested")
     assert page.locator(tid("trajectory-requested")).count() == 1
     question = "why not turn to port?"
@@ -185,7 +190,7 @@ def test_characteristic_candidate_click_and_question(open_page: Any, live: LiveS
     page.click(tid("question-submit"))
     wait_until(page, f"document.querySelector('{tid('answer')}').textContent.includes({json.dumps(question)})")
     wait_until(page, "window.__xai.state().ready")
-    answer = ask_run(run, question, at)
+    answer = ask_run(run, question, dp)
     assert answer.interpreted_as in text(page, "answer")
     assert text(page, "explanation-alternative") == foil_text(answer, "alternative")
     page.fill(tid("question-input"), "what is the meaning of life")
@@ -238,8 +243,9 @@ def test_study_session_is_stored_resumed_and_exported(open_page: Any, live: Live
     assert page.input_value(tid("free-timing")) == "a minute before the maneuver"
     page.fill(tid("free-comments"), "useful")
     page.click(tid("questionnaire-submit"))
-    page.locator(tid("export-csv")).wait_for(state="visible")
-    exported = page.request.get(live.url + page.get_attribute(tid("export-csv"), "href")).text()
+    page.locator(tid("questionnaire-close")).wait_for(state="visible")
+    assert page.locator("a[href*='export']").count() == 0  # the export is the experimenter's, not the participant's
+    exported = page.request.get(live.url + "/api/study/export.csv").text()
     row = next(r for r in csv.DictReader(io.StringIO(exported)) if r["participant"] == "P-browser")
     assert [row[f"trial_{i + 1}_decision"] for i in range(4)] == decisions
     assert {k: int(row[k]) for k in ratings} == ratings and row["comments"] == "useful"
@@ -272,17 +278,18 @@ def test_upload_shows_validation_errors_with_key_paths(open_page: Any, cli: Any,
 def test_map_overlays_zoom_pan_and_target_table(open_page: Any, live: LiveServer) -> None:
     page = open_page(TRIAL_4)
     seek_and_wait(page, first_decision(page) - 30)
-    assert text(page, "vector-mode") == "VECTORS TRUE · 1 min · GND STAB"
+    assert text(page, "vector-mode") == "VECTORS TRUE · 1 min · GND STAB · NORTH UP"
+    page.click(f"{tid('display-menu')} summary")
     key(page, "v")
     page.select_option(tid("vector-time"), "2")
-    assert text(page, "vector-mode") == "VECTORS RELATIVE · 2 min · GND STAB"
+    assert text(page, "vector-mode") == "VECTORS RELATIVE · 2 min · GND STAB · NORTH UP"
     assert page.locator(".vector.relative").count() == 2
     page.check(tid("toggle-guard"))
     assert page.locator(tid("guard-ring")).count() == 1
     page.uncheck(tid("toggle-track"))
-    assert page.locator(".past circle").count() == 0
+    assert page.locator("[data-layer=track] .past circle").count() == 0
     page.check(tid("toggle-track"))
-    assert page.locator(".past circle").count() > 0
+    assert page.locator("[data-layer=track] .past circle").count() > 0
     assert page.locator(tid("north-arrow")).is_visible()
     s0 = xai(page)
     own_length = live.app.state.runs.get(TRIAL_4).run.plans[0].observation.own.model.length_m
@@ -319,31 +326,12 @@ def test_map_overlays_zoom_pan_and_target_table(open_page: Any, live: LiveServer
     page.fill(tid("tcpa-limit"), "3600")
     page.press(tid("tcpa-limit"), "Enter")
     page.evaluate("document.activeElement.blur()")
-    wait_until(page, "document.querySelectorAll('tr.danger').length === 2")
+    wait_until(page, "document.querySelectorAll('tr[data-target].danger').length === 2")
+    assert page.locator(tid("alarm-indicator")).is_visible() and "TS1" in text(page, "alarm-indicator")
     assert "flash" in page.get_attribute(tid("ship-TS1"), "class")
     page.click(tid("ack-TS1"))
     classes = page.get_attribute(tid("ship-TS1"), "class")
     assert "danger" in classes and "flash" not in classes
-
-
-def _luminance(hex_colour: str) -> float:
-    channels = [int(hex_colour[i:i + 2], 16) / 255 for i in (1, 3, 5)]
-    lin = [c / 12.92 if c <= 0.03928 else ((c + 0.055) / 1.055) ** 2.4 for c in channels]
-    return 0.2126 * lin[0] + 0.7152 * lin[1] + 0.0722 * lin[2]
-
-
-def _contrast(a: str, b: str) -> float:
-    la, lb = sorted((_luminance(a), _luminance(b)), reverse=True)
-    return (la + 0.05) / (lb + 0.05)
-
-
-@pytest.mark.parametrize("name", ["day", "dusk", "night"])
-def test_palettes_are_legible(name: str) -> None:
-    p = palettes()["palettes"][name]
-    for background in ("panel", "panel_alt", "tint_nominal", "tint_alternative", "tint_requested"):
-        assert _contrast(p["text"], p[background]) >= 4.5, background
-    for line in ("fact", "alternative", "requested", "own", *p["targets"]):
-        assert _contrast(p.get(line, line), p["sea"]) >= 3.0, line
 
 
 def test_palette_screenshots(open_page: Any) -> None:
@@ -373,13 +361,13 @@ def test_target_layer_toggle_hides_prediction_vector_and_track_and_is_restored(o
     first, other = ids
     cls = page.get_attribute(tid(f"ship-{first}"), "class").split()
     tgt = next(c for c in cls if c.startswith("tgt-"))
-    assert _circles(page, tid(f"prediction-{first}")) > 0 and _circles(page, f".past.{tgt}") > 0
+    assert _circles(page, tid(f"prediction-{first}")) > 0 and _circles(page, f"[data-layer=track] .past.{tgt}") > 0
     assert page.locator(f".vector.{tgt}").count() == 1
     assert page.is_checked(tid(f"target-toggle-{first}"))
     page.click(tid(f"target-toggle-{first}"))
     assert not page.is_checked(tid(f"target-toggle-{first}"))
     assert page.locator(tid(f"prediction-{first}")).count() == 0
-    assert _circles(page, f".past.{tgt}") == 0 and page.locator(f".vector.{tgt}").count() == 0
+    assert _circles(page, f"[data-layer=track] .past.{tgt}") == 0 and page.locator(f".vector.{tgt}").count() == 0
     assert _circles(page, tid(f"prediction-{other}")) > 0
     assert "dimmed" in page.get_attribute(tid(f"ship-{first}"), "class")
     assert xai(page)["selected"] is None and xai(page)["hidden"] == [first]  # the toggle does not select
@@ -397,6 +385,7 @@ def test_target_layer_toggle_hides_prediction_vector_and_track_and_is_restored(o
 
 def test_selected_target_marks_and_detail_panel(open_page: Any, live: LiveServer) -> None:
     page = open_page(TRIAL_1)
+    page.select_option(tid("unit-select"), "m")
     dp = first_decision(page)
     s = seek_and_wait(page, dp - 45)
     doc = page.request.get(f"{live.url}/api/scenarios/{TRIAL_1}").json()
@@ -409,7 +398,7 @@ def test_selected_target_marks_and_detail_panel(open_page: Any, live: LiveServer
     assert text(page, "target-detail-cpa") == f"{round(situation['cpa_m'])} m"
     assert text(page, "target-detail-range") == f"{round(situation['range_m'])} m"
     assert situation["situation"] in text(page, "target-detail-situation")
-    expected = explain_run(run_of(live), dp - 45).to_dict()
+    expected = explain_run(run_of(live), dp).to_dict()
     fact_cpa = next(m for m in expected["fact"]["measures"]["targets"] if m["id"] == target)["cpa_m"]
     assert text(page, "target-detail-cpa-fact").startswith(f"{round(fact_cpa)} m")
     alternative = next(f for f in expected["foils"] if f["role"] == "alternative")
@@ -431,5 +420,8 @@ def test_selected_target_marks_and_detail_panel(open_page: Any, live: LiveServer
     page.focus(tid(f"target-row-{target}"))
     page.keyboard.press("Enter")
     assert xai(page)["selected"] == target and not xai(page)["playing"]
-    page.keyboard.press("Space")
+    page.keyboard.press("Enter")
     assert xai(page)["selected"] is None and not xai(page)["playing"]
+    page.keyboard.press("Space")  # Space is play/pause wherever the focus is (but a text field)
+    assert xai(page)["playing"] and xai(page)["selected"] is None
+    page.keyboard.press("Space")

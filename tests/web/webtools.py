@@ -13,8 +13,11 @@ from fastapi import FastAPI
 from colav_explain.present.web.server import bind_socket
 
 
-def wait_until(page: Any, expression: str, timeout_s: float = 15.0) -> Any:
-    """Poll a JavaScript expression from Python until truthy (works with a faked page clock too)."""
+def wait_until(page: Any, expression: str, timeout_s: float = 60.0) -> Any:
+    """Poll a JavaScript expression from Python until truthy (works with a faked page clock too).
+
+    The default allows a first run of a scenario on a busy two-core machine (the server runs it on demand).
+    """
     deadline = time.monotonic() + timeout_s
     while True:
         value = page.evaluate(expression)

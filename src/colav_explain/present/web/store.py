@@ -99,17 +99,17 @@ class Store:
                 "characteristic", "foil", "comment")
         with self._connect() as conn:
             conn.execute("BEGIN IMMEDIATE")
+            key = (record["scenario_id"], record["decision_time_s"], record.get("client_id"))
             stored = conn.execute("SELECT * FROM decisions WHERE scenario_id = ? AND decision_time_s = ? AND "
-                                  "client_id IS ? ORDER BY id LIMIT 1",
-                                  (record["scenario_id"], record["decision_time_s"], record.get("client_id"))).fetchone()
+                                  "client_id IS ? ORDER BY id LIMIT 1", key).fetchone()
             if stored is None:
                 cur = conn.execute(f"INSERT INTO decisions ({','.join(cols)}) VALUES ({','.join('?' * len(cols))})",
                                    [row.get(c) for c in cols])
                 return {"id": cur.lastrowid, "created_at": row["created_at"], **record}
         if stored["decision"] != record["decision"]:
             raise ConflictError(_problem("decision_time_s", f"the decision point t = {stored['decision_time_s']:g} s "
-                                                            f"was already answered ({stored['decision']} at "
-                                                            f"{stored['created_at']}); one decision per decision point"))
+                                         f"was already answered ({stored['decision']} at {stored['created_at']}); "
+                                         "one decision per decision point"))
         return {**dict(stored), "foil": json.loads(stored["foil"]) if stored["foil"] else None}
 
     def decisions(self, scenario_id: str | None = None, client_id: str | None = None) -> list[dict[str, Any]]:

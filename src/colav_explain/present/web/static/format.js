@@ -10,7 +10,7 @@ export const DISTANCE_UNITS = ["nm", "m"];
 /** A distance for display: NM/cables by default (IEC 62288 practice), metres with unit "m". */
 export function distance(m, unit = "nm") {
   if (m == null || !Number.isFinite(m)) return "–";
-  if (unit === "m") return m >= NM_M ? `${+(m / NM_M).toFixed(2)} NM` : `${Math.round(m)} m`;
+  if (unit === "m") return `${Math.round(m)} m`;
   if (m >= NM_M) return `${(m / NM_M).toFixed(2)} NM`;
   return `${(m / CABLE_M).toFixed(1)} cbl`;
 }

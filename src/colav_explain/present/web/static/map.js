@@ -26,9 +26,9 @@ export function targetClass(index) {
   return `tgt-${index % TARGET_CLASSES}`;
 }
 
-/** The longest round length (1, 2, 2.5 or 5 times a power of ten, of NM or metres) not above maxM. */
+/** The longest round length (1, 2, 2.5 or 5 times a power of ten of NM, cables or metres) not above maxM. */
 export function niceLength(maxM, unit = "nm") {
-  const base = unit === "nm" ? (maxM >= NM_M ? NM_M : CABLE_M) : maxM >= NM_M ? NM_M : 1;
+  const base = unit === "nm" ? (maxM >= NM_M ? NM_M : CABLE_M) : 1;
   const p = 10 ** Math.floor(Math.log10(maxM / base));
   return base * ([5, 2.5, 2, 1].map((k) => k * p).find((v) => v <= maxM / base) || p);
 }
@@ -358,7 +358,7 @@ export class MapView {
     const step = niceLength(Math.min(w, h) / 6 / this.scale, options.unit);
     for (let k = 1; k <= 4; k += 1) {
       svgEl("circle", { cx: x, cy: y, r: k * step * this.scale, class: "range-ring" }, g);
-      svgEl("text", { x: x + 3, y: y - k * step * this.scale - 3, class: "ring-label" }, g, distance(k * step, options.unit));
+      svgEl("text", { x: x + 3, y: y + k * step * this.scale - 3, class: "ring-label" }, g, distance(k * step, options.unit)); // astern: clear of the tracks ahead
     }
     g.setAttribute("data-ring-m", String(step));
   }
