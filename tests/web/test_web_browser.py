@@ -218,7 +218,8 @@ def test_study_session_is_stored_resumed_and_exported(open_page: Any, live: Live
     page.click(tid("study-start"))
     page.fill(tid("study-participant"), "P-browser")
     page.click(tid("study-begin"))
-    trials = wait_until(page, "window.__xai.state().study && window.__xai.state().study.trials")
+    # starting a session runs every trial's scenario first (minutes on a busy two-core machine)
+    trials = wait_until(page, "window.__xai.state().study && window.__xai.state().study.trials", 300)
     decisions = ["accept", "decline", "accept", "accept"]
     for i, scenario_id in enumerate(trials):
         if i == 2:
@@ -227,10 +228,15 @@ def test_study_session_is_stored_resumed_and_exported(open_page: Any, live: Live
         wait_until(page, f"window.__xai.state().scenarioId === '{scenario_id}' && window.__xai.state().ready "
                          "&& window.__xai.state().explanation.triggered")
         assert f"trial {i + 1} of {len(trials)}" in text(page, "study-banner-text")
+        assert page.is_disabled(tid("scenario-select")) and page.is_disabled(tid("upload-button"))  # locked
         page.click(tid(f"decision-{decisions[i]}"))
+        if decisions[i] == "decline":
+            page.fill(tid("decline-reason-text"), "would call the other vessel first")
+            page.click(tid("decline-confirm"))
         wait_until(page, "window.__xai.state().study === null || "
                          f"window.__xai.state().study.results.length === {i + 1}")
     page.locator(tid("questionnaire")).wait_for(state="visible")
+    assert text(page, "q1-value") == "not answered"  # not the neutral 5 until moved
     ratings = {"q1": 9, "q2": 8, "q3": 10, "q4": 6, "q5": 4, "q6": 9}
     for k, v in ratings.items():
         set_range(page, k, v)
@@ -248,6 +254,7 @@ def test_study_session_is_stored_resumed_and_exported(open_page: Any, live: Live
     exported = page.request.get(live.url + "/api/study/export.csv").text()
     row = next(r for r in csv.DictReader(io.StringIO(exported)) if r["participant"] == "P-browser")
     assert [row[f"trial_{i + 1}_decision"] for i in range(4)] == decisions
+    assert row["trial_2_comment"] == "would call the other vessel first"
     assert {k: int(row[k]) for k in ratings} == ratings and row["comments"] == "useful"
     with sqlite3.connect(live.db_path) as conn:
         stored = conn.execute("SELECT q1, q6, timing FROM questionnaires WHERE session_id = ?",

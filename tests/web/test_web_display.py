@@ -206,6 +206,8 @@ def test_one_decision_per_decision_point_and_space_after_decline(shared: Any, li
     hdg = page.inner_text(tid("own-hdg"))
     assert hdg.endswith("°") and page.inner_text(tid("own-sog")).endswith("kn")
     assert "°/min" in page.inner_text(tid("own-rot"))
+    query = "SELECT decision, decision_time_s, comment FROM decisions WHERE scenario_id = ? AND client_id = ?"
+    client = page.evaluate("localStorage.getItem('colav.client')")
     page.click(tid("decision-decline"))
     page.fill(tid("decline-reason-text"), "I would call TS2 first")
     page.click(tid("decline-confirm"))
@@ -218,8 +220,7 @@ def test_one_decision_per_decision_point_and_space_after_decline(shared: Any, li
     assert page.evaluate("window.__xai.state().playing") == playing  # two Spaces: play and pause again
     assert page.is_disabled(tid("decision-accept")) and page.is_disabled(tid("decision-decline"))
     with sqlite3.connect(live.db_path) as conn:
-        rows = conn.execute("SELECT decision, decision_time_s, comment FROM decisions WHERE scenario_id = ?",
-                            ("trial-3-two-head-on",)).fetchall()
+        rows = conn.execute(query, ("trial-3-two-head-on", client)).fetchall()
     assert [r for r in rows if r[1] == dps[0]] == [("decline", dps[0], "I would call TS2 first")]
     # during the maneuver the panel shows the maneuver in force and the next decision point, not the same one again
     seek(page, dps[0] + 10)
@@ -285,7 +286,8 @@ def test_ecdis_overlays(shared: Any, live: LiveServer) -> None:
     r = float(page.get_attribute(tid("vrm"), "r"))
     assert r == pytest.approx(5 * 185.2 * page.evaluate("window.__xai.state().scale"), rel=1e-6)
     page.select_option(tid("unit-select"), "m")
-    assert page.inner_text(tid("scale-bar-label")).endswith(" m") and page.inner_text(".ring-label").endswith(" m")
+    assert page.inner_text(tid("scale-bar-label")).endswith(" m") and page.locator(".ring-label").first.text_content().endswith(" m")
+    page.evaluate("document.activeElement.blur()")  # out of the EBL field: keys are shortcuts again
     page.keyboard.press("h")
     assert "HEAD UP" in page.inner_text(tid("vector-mode"))
     seek(page, 150)
