@@ -286,7 +286,8 @@ def test_ecdis_overlays(shared: Any, live: LiveServer) -> None:
     r = float(page.get_attribute(tid("vrm"), "r"))
     assert r == pytest.approx(5 * 185.2 * page.evaluate("window.__xai.state().scale"), rel=1e-6)
     page.select_option(tid("unit-select"), "m")
-    assert page.inner_text(tid("scale-bar-label")).endswith(" m") and page.locator(".ring-label").first.text_content().endswith(" m")
+    assert page.inner_text(tid("scale-bar-label")).endswith(" m")
+    assert page.locator(".ring-label").first.text_content().endswith(" m")
     page.evaluate("document.activeElement.blur()")  # out of the EBL field: keys are shortcuts again
     page.keyboard.press("h")
     assert "HEAD UP" in page.inner_text(tid("vector-mode"))
