@@ -53,17 +53,21 @@ def test_crash_in_one_request_leaves_the_live_server_serving(live: LiveServer, m
         assert c.get("/api/scenarios").status_code == 200
 
 
-def test_median_explanation_latency_on_a_local_server(live: LiveServer, capsys: pytest.CaptureFixture[str]) -> None:
-    latencies = []
+def test_fifty_sequential_explanations_all_answered(live: LiveServer, capsys: pytest.CaptureFixture[str]) -> None:
+    # The latency is printed for the record, not asserted: speed goals are checked by benchmarks on a quiet
+    # machine, never by timed assertions in tests.
+    latencies, texts = [], set()
     with httpx.Client(base_url=live.url, timeout=30.0) as c:
         c.post("/api/explain", json={"scenario_id": TRIAL_1})
         for i in range(50):
             body = {"scenario_id": TRIAL_1, "at_time_s": 5.0 * (i % 80)}
             start = time.perf_counter()
-            assert c.post("/api/explain", json=body).status_code == 200
+            response = c.post("/api/explain", json=body)
             latencies.append(time.perf_counter() - start)
+            assert response.status_code == 200, response.text
+            texts.add(response.json()["text"])
     median_ms = statistics.median(latencies) * 1000
     with capsys.disabled():
         print(f"\nmedian explanation latency over 50 requests: {median_ms:.1f} ms "
               f"(p90 {statistics.quantiles(latencies, n=10)[-1] * 1000:.1f} ms)")
-    assert median_ms < 50.0
+    assert len(texts) > 1  # answers depend on the requested time, so none came from a stale cache entry
