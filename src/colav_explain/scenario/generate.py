@@ -46,13 +46,14 @@ class VesselSetup:
     meet_range_s: tuple[float, float]
     """The own ship reaches the meeting point after a time drawn from this range."""
     after_s: float
-    """The run lasts this long after the meeting (passing and return to the route)."""
+    """The run lasts this long after the meeting (passing and return to the route); for a ferry with more than
+    two targets 260 s, so that the run stays within the run-cost budget of ``scenario.limits``."""
     time_step_s: float
 
 
 VESSELS = {
     "telemetron": VesselSetup(8.45, (5.0, 10.0), (330.0, 420.0), 300.0, 0.5),
-    "ferry": VesselSetup(100.0, (5.0, 8.0), (840.0, 960.0), 600.0, 1.0),
+    "ferry": VesselSetup(100.0, (5.0, 8.0), (790.0, 860.0), 420.0, 1.0),
 }
 """Own-ship models the generator knows (ids as in the scenario format)."""
 
@@ -142,7 +143,8 @@ def encounter_document(kind: str, seed: int, index: int, vessel: str = "telemetr
                         f"(encounter {index}); intended kind: {kind}. Own ship at {own_speed} m/s on course "
                         f"{heading_deg:.1f} deg reaches the meeting point after {t_meet:.0f} s. Intended roles: "
                         + "; ".join(roles) + "."),
-        "duration_s": float(math.ceil((t_meet + setup.after_s) / 10.0) * 10), "time_step_s": setup.time_step_s,
+        "duration_s": float(math.ceil((t_meet + (260.0 if vessel == "ferry" and len(kinds) > 2 else setup.after_s))
+                                      / 10.0) * 10), "time_step_s": setup.time_step_s,
         "own_ship": {"model": vessel, "position_m": [round(origin[0], 2), round(origin[1], 2)],
                      "course_deg": round(heading_deg, 2), "speed_mps": own_speed,
                      "route": {"waypoints_m": [[round(origin[0], 2), round(origin[1], 2)], route_end],
