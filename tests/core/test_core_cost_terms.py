@@ -87,16 +87,20 @@ def test_course_change_zero_at_last_and_growing_away(last_deg):
     offsets = np.radians(np.arange(-90.0, 91.0, 15.0))
     last = math.radians(last_deg)
     f = costs.course_change_cost(offsets, last, PARAMS)
+    # Rule 8(b): a change under min_alteration_rad (30°) also pays switch_cost; the quadratic part grows away
+    change = offsets - last
+    small = PARAMS.switch_cost * ((change != 0.0) & (np.abs(change) < PARAMS.min_alteration_rad - 1e-12))
+    quadratic = f - small
     i_last = int(np.argmin(np.abs(offsets - last)))
     assert f[i_last] == 0.0
-    assert np.all(np.diff(f[: i_last + 1]) < 0) and np.all(np.diff(f[i_last:]) > 0)
+    assert np.all(np.diff(quadratic[: i_last + 1]) < 0) and np.all(np.diff(quadratic[i_last:]) > 0)
     # a change to port costs more than the same change to starboard (K_Δχ port 1.2 > starboard 0.9)
     d = math.radians(15.0)
     to_stbd = costs.course_change_cost(np.array([last + d]), last, PARAMS)[0]
     to_port = costs.course_change_cost(np.array([last - d]), last, PARAMS)[0]
     assert to_port > to_stbd > 0.0
-    assert to_stbd == pytest.approx(PARAMS.k_dchi_starboard * d * d)
-    assert to_port == pytest.approx(PARAMS.k_dchi_port * d * d)
+    assert to_stbd == pytest.approx(PARAMS.k_dchi_starboard * d * d + PARAMS.switch_cost)
+    assert to_port == pytest.approx(PARAMS.k_dchi_port * d * d + PARAMS.switch_cost)
 
 
 # ---------------------------------------------------------------- the hazard terms, in plan()
