@@ -46,8 +46,8 @@ class VesselSetup:
     meet_range_s: tuple[float, float]
     """The own ship reaches the meeting point after a time drawn from this range."""
     after_s: float
-    """The run lasts this long after the meeting (passing and return to the route); for a ferry with more than
-    two targets 260 s, so that the run stays within the run-cost budget of ``scenario.limits``."""
+    """The run lasts this long after the meeting (passing and return to the route); for a ferry with 3 targets
+    200 s, with 4–5 targets 120 s, so that the run stays within the run-cost budget of ``scenario.limits``."""
     time_step_s: float
 
 
@@ -105,6 +105,13 @@ def _draw_target(rng: random.Random, kind: str, own_speed: float, t_meet: float,
     raise ScenarioError(Problem("<generate>", "kind", f"could not draw a {kind} encounter"))  # pragma: no cover
 
 
+def _after_s(setup: VesselSetup, vessel: str, n_targets: int) -> float:
+    """How long the run lasts after the meeting: shorter for a ferry with 3 or more targets (run-cost budget)."""
+    if vessel != "ferry" or n_targets <= 2:
+        return setup.after_s
+    return 200.0 if n_targets == 3 else 120.0
+
+
 def _rotate(n: float, e: float, angle_rad: float, origin: tuple[float, float]) -> list[float]:
     c, s = math.cos(angle_rad), math.sin(angle_rad)
     return [round(origin[0] + n * c - e * s, 2), round(origin[1] + n * s + e * c, 2)]
@@ -143,8 +150,7 @@ def encounter_document(kind: str, seed: int, index: int, vessel: str = "telemetr
                         f"(encounter {index}); intended kind: {kind}. Own ship at {own_speed} m/s on course "
                         f"{heading_deg:.1f} deg reaches the meeting point after {t_meet:.0f} s. Intended roles: "
                         + "; ".join(roles) + "."),
-        "duration_s": float(math.ceil((t_meet + (260.0 if vessel == "ferry" and len(kinds) > 2 else setup.after_s))
-                                      / 10.0) * 10), "time_step_s": setup.time_step_s,
+        "duration_s": float(math.ceil((t_meet + _after_s(setup, vessel, len(kinds))) / 10.0) * 10), "time_step_s": setup.time_step_s,
         "own_ship": {"model": vessel, "position_m": [round(origin[0], 2), round(origin[1], 2)],
                      "course_deg": round(heading_deg, 2), "speed_mps": own_speed,
                      "route": {"waypoints_m": [[round(origin[0], 2), round(origin[1], 2)], route_end],
