@@ -150,7 +150,8 @@ def encounter_document(kind: str, seed: int, index: int, vessel: str = "telemetr
                         f"(encounter {index}); intended kind: {kind}. Own ship at {own_speed} m/s on course "
                         f"{heading_deg:.1f} deg reaches the meeting point after {t_meet:.0f} s. Intended roles: "
                         + "; ".join(roles) + "."),
-        "duration_s": float(math.ceil((t_meet + _after_s(setup, vessel, len(kinds))) / 10.0) * 10), "time_step_s": setup.time_step_s,
+        "duration_s": float(math.ceil((t_meet + _after_s(setup, vessel, len(kinds))) / 10.0) * 10),
+        "time_step_s": setup.time_step_s,
         "own_ship": {"model": vessel, "position_m": [round(origin[0], 2), round(origin[1], 2)],
                      "course_deg": round(heading_deg, 2), "speed_mps": own_speed,
                      "route": {"waypoints_m": [[round(origin[0], 2), round(origin[1], 2)], route_end],
