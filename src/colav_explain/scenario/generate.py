@@ -46,14 +46,14 @@ class VesselSetup:
     meet_range_s: tuple[float, float]
     """The own ship reaches the meeting point after a time drawn from this range."""
     after_s: float
-    """The run lasts this long after the meeting (passing and return to the route); for a ferry with 3 targets
-    200 s, with 4–5 targets 120 s, so that the run stays within the run-cost budget of ``scenario.limits``."""
+    """The run lasts this long after the meeting (passing and return to the route); for a ferry with 3, 4, 5
+    targets 200, 120, 100 s, so that the run stays within the run-cost budget of ``scenario.limits``."""
     time_step_s: float
 
 
 VESSELS = {
     "telemetron": VesselSetup(8.45, (5.0, 10.0), (330.0, 420.0), 300.0, 0.5),
-    "ferry": VesselSetup(100.0, (5.0, 8.0), (790.0, 860.0), 420.0, 1.0),
+    "ferry": VesselSetup(100.0, (5.0, 8.0), (790.0, 860.0), 300.0, 1.0),
 }
 """Own-ship models the generator knows (ids as in the scenario format)."""
 
@@ -109,7 +109,7 @@ def _after_s(setup: VesselSetup, vessel: str, n_targets: int) -> float:
     """How long the run lasts after the meeting: shorter for a ferry with 3 or more targets (run-cost budget)."""
     if vessel != "ferry" or n_targets <= 2:
         return setup.after_s
-    return 200.0 if n_targets == 3 else 120.0
+    return {3: 200.0, 4: 120.0}.get(n_targets, 100.0)
 
 
 def _rotate(n: float, e: float, angle_rad: float, origin: tuple[float, float]) -> list[float]:
