@@ -56,7 +56,7 @@ def test_transform_is_a_rigid_motion(scenario_by_id):
                    (moved.targets[0].north_m, moved.targets[0].east_m))
     assert d1 == pytest.approx(d0, abs=1e-9)
     assert math.degrees(moved.own_ship.course_rad - sc.own_ship.course_rad) == pytest.approx(ROTATION_DEG)
-    assert sc.own_ship.north_m == 0.0  # the original is untouched (frozen dataclasses)
+    assert sc.own_ship.north_m == -1600.0  # the original is untouched (frozen dataclasses)
 
 
 @pytest.mark.parametrize("scenario_id", library.list_ids())
@@ -78,7 +78,8 @@ def test_closed_loop_decisions_invariant_under_rotation_and_shift(run_by_id, sce
 PLAN_CASES = {
     "head-on slightly to starboard": [("TS1", 900.0, 20.0, 180.0, 8.0)],
     "give-way crossing": [("TS1", 700.0, 740.0, 270.0, 8.0)],
-    "stand-on crossing": [("TS1", 700.0, -740.0, 90.0, 8.0)],
+    # TCPA 92.5 s: clear of the Rule 17(a)(ii) point (90 s), where the stage, not the frame, decides
+    "stand-on crossing": [("TS1", 700.0, -780.0, 90.0, 8.0)],
     # exact collision courses: holding on must be judged the same way in every frame, although the
     # predicted CPA is ~0 m and the passing side / crossing-ahead test sees only rounding noise there
     "head-on dead ahead, exact collision course": [("TS1", 900.0, 0.0, 180.0, 8.0)],

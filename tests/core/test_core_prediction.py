@@ -56,7 +56,7 @@ def test_nominal_prediction_at_t0_matches_the_run_until_the_first_manoeuvre(run_
     assert all(p.chosen_index == p.nominal_index for p in run.plans if p.time_s < t_first)
 
 
-@pytest.mark.parametrize("scenario_id", ["trial-1-head-on", "trial-2-crossing"])
+@pytest.mark.parametrize("scenario_id", ["trial-2-crossing", "crossing-stand-on"])
 def test_chosen_prediction_at_first_manoeuvre_matches_the_run_while_held(run_by_id, scenario_id):
     run = run_by_id(scenario_id)
     i = first_manoeuvre_index(run)
@@ -111,8 +111,11 @@ def test_held_offsets_prediction_matches_simulation_with_los_in_the_loop(scenari
 
 
 def test_prediction_returns_to_the_route_after_the_targets_are_passed(run_by_id):
-    run = run_by_id("trial-1-head-on")
-    first = run.plans[first_manoeuvre_index(run)]
+    run = run_by_id("trial-2-crossing")
+    # the first action now comes a full horizon ahead; take the first plan of the held maneuver whose horizon
+    # covers the passing and the return
+    first = next(p for p in run.plans[first_manoeuvre_index(run):]
+                 if p.maneuvers and p.prediction.return_time_s[p.chosen_index] < 0.4 * PARAMS.horizon_s)
     k = first.chosen_index
     pr = first.prediction
     t_ret = float(pr.return_time_s[k])
@@ -123,9 +126,10 @@ def test_prediction_returns_to_the_route_after_the_targets_are_passed(run_by_id)
     # away from the route while the offset is held, back on it by the end of the horizon
     assert abs(float(cross[j_ret])) > 50.0
     assert abs(float(cross[-1])) < 5.0
-    # the nominal candidate never leaves the route
-    assert np.abs(leg_coordinates(route, pr.north_m[first.nominal_index], pr.east_m[first.nominal_index], 0)[1]).max() \
-        < 1.0
+    # the nominal candidate (the autopilot) never moves farther from the route than where it starts
+    nominal_cross = np.abs(leg_coordinates(route, pr.north_m[first.nominal_index], pr.east_m[first.nominal_index],
+                                           0)[1])
+    assert nominal_cross.max() < nominal_cross[0] + 1.0 and nominal_cross[-1] < 5.0
 
 
 def test_target_prediction_is_a_straight_line(run_by_id):

@@ -104,7 +104,7 @@ def measure(pred: OwnPrediction, targets_north_m: Array, targets_east_m: Array, 
     beta = wrap_to_pi(np.arctan2(rel_e, rel_n) - heading)
     side = np.where(beta >= 0.0, 1, -1).astype(np.int64)
     t_course = targets_course_rad[None, :]
-    crosses_ahead = (-rel_n * np.cos(t_course) - rel_e * np.sin(t_course)) > 0.0
+    crosses_ahead = (-rel_n * np.cos(t_course) - rel_e * np.sin(t_course)) > 1e-6  # 1 µm: frame-independent ties
     aspect_cpa = wrap_to_pi(np.arctan2(-rel_e, -rel_n) - t_course)
     # COLREG violation and transitions, judged for every assessed target (not gated by the candidate's own CPA)
     sit = encounter.situation[None, :]

@@ -26,6 +26,8 @@ from colav_explain.units import wrap_to_pi
 SITUATIONS = ("none", "head-on", "overtaking", "overtaken", "crossing-give-way", "crossing-stand-on")
 """Situation names; index = situation code."""
 NONE, HEAD_ON, OVERTAKING, OVERTAKEN, CROSSING_GIVE_WAY, CROSSING_STAND_ON = range(6)
+TIE_S = 1e-6
+"""Margin of the time thresholds (s): a TCPA within it of a threshold counts as reaching it."""
 RULES = (0, 14, 13, 13, 15, 17)
 """COLREG rule that governs the own ship in each situation (0: none)."""
 ROLES = ("none", "give-way", "give-way", "stand-on", "give-way", "stand-on")
@@ -89,8 +91,10 @@ def stand_on_stage(situation: NDArray[np.int64], cpa_m: NDArray[np.float64], tcp
     stand_on = (situation == CROSSING_STAND_ON) | (situation == OVERTAKEN)
     risk = cpa_m < safe_distance_m
     stage = np.where(stand_on, STAND_ON_KEEP, STAND_ON_NONE)
-    stage = np.where(stand_on & risk & (tcpa_s <= params.stand_on_may_act_tcpa_s), STAND_ON_MAY_ACT, stage)
-    stage = np.where(stand_on & risk & (tcpa_s <= params.stand_on_must_act_tcpa_s), STAND_ON_MUST_ACT, stage)
+    # thresholds compared with a 1 µs margin: a designed geometry often puts the TCPA exactly on them, and the
+    # decision must not depend on rounding (the same in every frame)
+    stage = np.where(stand_on & risk & (tcpa_s <= params.stand_on_may_act_tcpa_s + TIE_S), STAND_ON_MAY_ACT, stage)
+    stage = np.where(stand_on & risk & (tcpa_s <= params.stand_on_must_act_tcpa_s + TIE_S), STAND_ON_MUST_ACT, stage)
     out = stage.astype(np.int64)
     out.setflags(write=False)
     return out

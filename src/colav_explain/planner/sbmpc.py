@@ -161,7 +161,7 @@ def _encounter(observation: Observation, params: SbmpcParams, contact: Array, sa
                          tg.course_rad, tg.speed_mps, params)
     passed = (encounter.tcpa_s <= 0.0) & (encounter.range_m > safe)
     risk = (encounter.tcpa_s > 0.0) & (_entry_time_s(observation, encounter, safe + params.d_close_m
-                                                     - params.d_safe_m) <= params.risk_time_s)
+                                                     - params.d_safe_m) <= params.risk_time_s + enc.TIE_S)
     held = dict(memory.situations)
     was_held = np.array([tid in held for tid in tg.ids], dtype=bool)
     candidate = (encounter.range_m < params.d_init_m) & ~passed & (risk | was_held)
@@ -240,7 +240,9 @@ def _stand_on_hazard(m: Measures, stage: NDArray[np.int64], nominal: int) -> Mea
     keep = stage == enc.STAND_ON_KEEP
     if not keep.any():
         return m
-    hazard = np.where(keep[None, :], np.maximum(m.hazard - m.hazard[nominal][None, :], 0.0), m.hazard)
+    worse = m.hazard - m.hazard[nominal][None, :]
+    worse = np.where(worse > 1e-9 * m.hazard[nominal][None, :], worse, 0.0)  # rounding of equal hazards is 0
+    hazard = np.where(keep[None, :], worse, m.hazard)
     hazard_time = np.where(hazard > 0.0, m.hazard_time_s, np.nan)
     hazard.setflags(write=False)
     hazard_time.setflags(write=False)

@@ -43,7 +43,7 @@ def steer(give_way: NDArray[np.bool_], planned_course_rad: Array, north_m: Array
     rel_n, rel_e = own_north_m - north_m, own_east_m - east_m
     own_side = wrap_to_pi(np.arctan2(rel_e, rel_n) - planned_course_rad)
     cpa, tcpa = cpa_tcpa(-rel_n, -rel_e, vn - own_vn, ve - own_ve)
-    risk = (tcpa > 0.0) & (tcpa <= GIVE_WAY_TCPA_S) & (cpa < GIVE_WAY_CPA_M)
+    risk = (tcpa > 0.0) & (tcpa <= GIVE_WAY_TCPA_S + 1e-6) & (cpa < GIVE_WAY_CPA_M)  # 1 µs: frame-independent ties
     starboard = (own_side > _GIVE_WAY_SECTOR[0]) & (own_side < _GIVE_WAY_SECTOR[1])
     wanted = np.where(risk & starboard, planned_course_rad + GIVE_WAY_ALTERATION_RAD, planned_course_rad)
     step = np.clip(wrap_to_pi(wanted - course_rad), -TURN_RATE_RAD_S * dt_s, TURN_RATE_RAD_S * dt_s)
