@@ -142,7 +142,7 @@ def cli(*args: str) -> subprocess.CompletedProcess[str]:
     (["explain", "trial-1-head-on", "--alternative", "sideways"], "reduced-speed, port-turn, starboard-turn"),
     (["explain", "trial-1-head-on", "--foil", "7,1"], "course offsets [-90"),
     (["explain", "trial-1-head-on", "--foil", "abc"], "COURSE_DEG,SPEED_FACTOR"),
-    (["explain", "trial-1-head-on", "--at", "9999"], "expected 0 to 400 s"),
+    (["explain", "trial-1-head-on", "--at", "9999"], "expected 0 to 600 s"),
     (["explain", "trial-1-head-on", "--at", "-5"], "outside the run"),
     (["ask", "trial-1-head-on", "how is the weather?"], "you can ask"),
     (["ask", "trial-1-head-on", "   "], "expected a question"),
