@@ -176,8 +176,8 @@ def test_upload_runs_keeps_and_returns_the_scenario(app: FastAPI, client: TestCl
 
 @pytest.mark.parametrize(("filename", "text", "status", "key"), [
     (f"{TRIAL_1}.yaml", TRIAL_1_TEXT, 409, "id"),
-    ("long-one.yaml", variant("long-one", **{"duration_s: 400": "duration_s: 7200"}), 422, "duration_s"),
-    ("neg-one.yaml", variant("neg-one", **{"duration_s: 400": "duration_s: -1"}), 422, "duration_s"),
+    ("long-one.yaml", variant("long-one", **{"duration_s: 600": "duration_s: 7200"}), 422, "duration_s"),
+    ("neg-one.yaml", variant("neg-one", **{"duration_s: 600": "duration_s: -1"}), 422, "duration_s"),
 ])
 def test_upload_refusals(client: TestClient, filename: str, text: str, status: int, key: str) -> None:
     r = client.post("/api/runs", json={"filename": filename, "text": text})
