@@ -25,6 +25,7 @@ from __future__ import annotations
 import math
 
 from colav_explain.planner.params import SbmpcParams
+from colav_explain.scenario import limits as lim
 from colav_explain.sim.vessel_models import VesselModel
 
 N_SAMPLES = 600
@@ -47,8 +48,9 @@ def params_for(model: VesselModel, speed_mps: float) -> SbmpcParams:
     d_safe = max(150.0, _up(4.0 * model.length_m, 50.0))
     must = _up(max(45.0, t90 + d_safe / speed), 5.0)
     may = _up(must + max(45.0, t90), 5.0)
-    horizon = _up(2.0 * (may + max(60.0, t90)), 30.0)
+    horizon = min(_up(2.0 * (may + max(60.0, t90)), 30.0), lim.MAX_HORIZON_S)  # slow ships: within the bound
     return SbmpcParams(
-        d_safe_m=d_safe, d_close_m=2.0 * d_safe, d_init_m=_up(3.0 * speed * horizon, 50.0), risk_time_s=horizon,
-        stand_on_must_act_tcpa_s=must, stand_on_may_act_tcpa_s=may, horizon_s=horizon,
+        d_safe_m=d_safe, d_close_m=2.0 * d_safe, d_init_m=min(_up(3.0 * speed * horizon, 50.0), lim.MAX_DISTANCE_M),
+        risk_time_s=horizon,
+        stand_on_must_act_tcpa_s=min(must, horizon), stand_on_may_act_tcpa_s=min(may, horizon), horizon_s=horizon,
         sample_step_s=horizon / N_SAMPLES, prediction_step_s=5.0 if model.course_time_constant_s <= 5.0 else 10.0)
