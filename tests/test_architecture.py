@@ -9,7 +9,7 @@ import pytest
 
 SRC = Path(__file__).resolve().parents[1] / "src" / "colav_explain"
 BASE = {"errors", "units", "geometry"}
-LAYERS = ["scenario", "sim", "planner", "pipeline", "explain", "present", "cli"]
+LAYERS = ["scenario", "sim", "planner", "pipeline", "explain", "batch", "present", "cli"]
 MODULE_LAYER = {"pipeline": "pipeline", "metrics": "pipeline", "summary": "pipeline", "bench": "cli", "cli": "cli",
                 "__main__": "cli", "__init__": "cli"}
 PRESENTATION_LIBS = {"fastapi", "starlette", "uvicorn", "PIL", "matplotlib", "playwright"}

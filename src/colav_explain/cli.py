@@ -78,6 +78,21 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_batch(args: argparse.Namespace) -> int:
+    from colav_explain.batch.runner import run_batch
+    from colav_explain.present.batch_report import write_report
+    from colav_explain.present.serialize import run_dict
+
+    result = run_batch(args.inputs, args.out, workers=args.workers, dask=args.dask, keep_runs=args.keep_runs,
+                       quiet=args.quiet, document=run_dict)
+    report = write_report(result.rows, result.out_dir)
+    if not args.quiet:
+        print(f"{len(result.rows)} scenarios ({result.ran} run now): {len(result.rows) - result.failed} ok, "
+              f"{result.failed} failed, {result.collisions} with a collision")
+        print(f"summary: {result.out_dir / 'summary.parquet'} (and .csv); report: {report}")
+    return 0
+
+
 def _explain_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("scenario", help="library id or scenario file")
     p.add_argument("--at", type=float, default=0.0, metavar="SECONDS",
@@ -163,6 +178,16 @@ def build_parser() -> argparse.ArgumentParser:
                    help="PNG: snapshot time (default: the first decision point); GIF: start time (default 0)")
     p.add_argument("--palette", default="dusk", choices=["day", "dusk", "night"])
     p.set_defaults(func=_cmd_render)
+    p = sub.add_parser("batch", help="run many scenarios (files, folders, ids): summary table, COLREG scores, report")
+    p.add_argument("inputs", nargs="+", metavar="SCENARIOS_OR_DIRS")
+    p.add_argument("--out", required=True, metavar="DIR", help="batch folder (an interrupted batch resumes in it)")
+    p.add_argument("--workers", type=int, default=None, metavar="N",
+                   help="parallel runs (default: the cores; 1: serial, in this process)")
+    p.add_argument("--dask", default=None, metavar="ADDRESS|local",
+                   help="run on a Dask cluster (scheduler address) or a local one; needs the [dask] extra")
+    p.add_argument("--keep-runs", action="store_true", help="keep every full run document (gzip), not only collisions")
+    p.add_argument("--quiet", action="store_true", help="no progress bar and no summary lines")
+    p.set_defaults(func=_cmd_batch)
     p = sub.add_parser("bench", help="time the planner and a whole trial run")
     p.add_argument("--repeats", type=int, default=50)
     p.set_defaults(func=_cmd_bench)
