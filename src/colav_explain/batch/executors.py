@@ -48,8 +48,6 @@ def describe(workers: int, dask: str | None) -> str:
 @contextmanager
 def open_executor(workers: int, dask: str | None = None) -> Iterator[tuple[Executor, int]]:
     """An executor and how many tasks it runs at once; ``dask`` is ``local`` or a scheduler address."""
-    if workers < 1:
-        raise InputError(Problem("--workers", "", f"expected a positive number of workers, got {workers}"))
     for name, value in ONE_THREAD.items():
         os.environ.setdefault(name, value)
     if dask is not None:

@@ -22,7 +22,7 @@ from typing import Any
 from colav_explain.batch.executors import describe, open_executor
 from colav_explain.batch.manifest import write_manifest
 from colav_explain.batch.tables import write_tables
-from colav_explain.batch.tasks import Document, Task, file_digest, run_task
+from colav_explain.batch.tasks import Document, Files, Task, file_digest, read_text, run_task
 from colav_explain.errors import ColavError, InputError, Problem
 from colav_explain.scenario.library import resolve
 
@@ -66,6 +66,8 @@ def expand(inputs: Iterable[str]) -> list[Task]:
             files = [path]
         else:
             files = [resolve(ref)]
+            if not files[0].exists():
+                raise InputError(Problem(ref, "", "no such scenario file or folder"))
         for f in files:
             source = str(f)
             if source not in seen:
@@ -116,14 +118,14 @@ def _run_all(executor: Executor, slots: int, todo: list[Task], out: Path, keep_r
     """Keep at most two tasks per slot in flight (one when serial); journal each row as it arrives."""
     window = 2 * slots if slots > 1 else 1
     pending = iter(todo)
-    running: dict[Future[dict[str, Any]], Task] = {}
+    running: dict[Future[tuple[dict[str, Any], Files]], Task] = {}
 
     def fill() -> None:
         while len(running) < window:
             task = next(pending, None)
             if task is None:
                 return
-            running[executor.submit(run_task, task, str(out), keep_runs, document)] = task
+            running[executor.submit(run_task, task, read_text(task), keep_runs, document)] = task
 
     fill()
     while running:
@@ -131,13 +133,16 @@ def _run_all(executor: Executor, slots: int, todo: list[Task], out: Path, keep_r
         for future in done:
             task = running.pop(future)
             try:
-                row = future.result()
+                row, files = future.result()
             except BrokenProcessPool:
                 raise ColavError("a worker process died (out of memory?); run the same command again to resume") \
                     from None
             except Exception as exc:  # the task itself never raises: this is the executor (e.g. a lost Dask worker)
                 raise ColavError(f"the executor lost {task.source}: {type(exc).__name__}: {exc}; run the same "
                                  f"command again to resume") from None
+            for name, data in files.items():  # the run files first: a journalled row always has its files
+                (out / name).parent.mkdir(parents=True, exist_ok=True)
+                (out / name).write_bytes(data)
             _append(journal, row)
             bar.update(1)
         fill()
@@ -151,6 +156,8 @@ def run_batch(inputs: Iterable[str], out_dir: str | Path, workers: int | None = 
     for a LocalCluster of ``workers`` single-threaded processes, or a scheduler address (``tcp://host:8786``).
     ``document``: builds the full run document kept for collisions and with ``keep_runs``.
     """
+    if workers is not None and workers < 1:
+        raise InputError(Problem("--workers", "", f"expected a positive number of workers, got {workers}"))
     tasks = expand(inputs)
     out = Path(out_dir)
     try:

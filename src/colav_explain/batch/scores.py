@@ -256,8 +256,8 @@ def score_encounter(own_north_m: Array, own_east_m: Array, own_course_rad: Array
     window = np.arange(start, j + 1)
     course0, speed0 = float(own_course_rad[start]), float(own_speed_mps[start])
     if enc.ROLES[situation] == "stand-on":
-        s17 = _stand_on(own_course_rad, own_speed_mps, rng, window, course0, speed0, tg_north_m, tg_east_m,
-                        own_north_m, own_east_m, safety, p)
+        s17 = _stand_on(own_course_rad, own_speed_mps, rng, window, tg_north_m, tg_east_m, own_north_m, own_east_m,
+                        safety, p)
         return EncounterScores(safety, rule_13=s17 if situation == enc.OVERTAKEN else None, rule_17=s17)
     dchi, dchi_stbd, du = _window_changes(own_course_rad, own_speed_mps, window, course0, speed0)
     moved = (np.abs(wrap_to_pi(own_course_rad[window] - course0)) > p.course_md_rad) | (
@@ -275,16 +275,23 @@ def score_encounter(own_north_m: Array, own_east_m: Array, own_course_rad: Array
     return EncounterScores(safety, rule_8=s8, rule_15=rule15_score(s16, alpha, p), rule_16=s16)
 
 
-def _stand_on(own_course_rad: Array, own_speed_mps: Array, rng: Array, window: NDArray[np.intp], course0: float,
-              speed0: float, tg_north_m: Array, tg_east_m: Array, own_north_m: Array, own_east_m: Array,
+def _stage_changes(course_rad: Array, speed_mps: Array, idx: NDArray[np.intp]) -> tuple[float, float, float]:
+    """The changes made during a stage: measured from the course and speed at its first sample."""
+    if idx.size == 0:
+        return 0.0, 0.0, 0.0
+    return _window_changes(course_rad, speed_mps, idx, float(course_rad[idx[0]]), float(speed_mps[idx[0]]))
+
+
+def _stand_on(own_course_rad: Array, own_speed_mps: Array, rng: Array, window: NDArray[np.intp],
+              tg_north_m: Array, tg_east_m: Array, own_north_m: Array, own_east_m: Array,
               safety: float, p: ScoreParams) -> float:
-    """S17 over the stages of ``window`` (changes measured from the course and speed at its start)."""
+    """S17 over the stages of ``window``; each stage's changes are measured from the course and speed at its entry."""
     r = rng[window]
     stage2 = window[(r <= p.stage2_range_m) & (r > p.stage3_range_m)]
     stage3 = window[(r <= p.stage3_range_m) & (r > p.stage4_range_m)]
     stage4 = window[r <= p.stage4_range_m]
-    c2, _, u2 = _window_changes(own_course_rad, own_speed_mps, stage2, course0, speed0)
-    c3, _, u3 = _window_changes(own_course_rad, own_speed_mps, stage3, course0, speed0)
+    c2, _, u2 = _stage_changes(own_course_rad, own_speed_mps, stage2)
+    c3, _, u3 = _stage_changes(own_course_rad, own_speed_mps, stage3)
     port_turn = False
     if stage4.size:
         turn = wrap_to_pi(own_course_rad[stage4] - own_course_rad[stage4[0]])

@@ -1,7 +1,8 @@
-"""The unit of work of a batch: one scenario file in, one summary row out (never an exception).
+"""The unit of work of a batch: one scenario's text in, its summary row and run files out (never an exception).
 
-A task runs in a worker (a spawned process or a Dask worker), so it takes and returns only plain,
-picklable values and writes its own run files into the batch folder.
+A task runs in a worker (a spawned process or a Dask worker on another machine), so it takes and returns
+only plain, picklable values: the scenario text is read by the batch process and the run files come back
+as gzip bytes, which the batch process writes. Workers need no access to the batch's files.
 """
 
 from __future__ import annotations
@@ -16,9 +17,9 @@ from pathlib import Path
 from typing import Any
 
 from colav_explain.batch.outcome import summarise
-from colav_explain.errors import InputError
+from colav_explain.errors import InputError, Problem, ScenarioError
 from colav_explain.pipeline import RunRecord, run_scenario
-from colav_explain.scenario.io import load_scenario_file
+from colav_explain.scenario.io import parse_scenario_text
 
 RUNS_DIR = "runs"
 """Sub-folder of the compact run forms and the full run documents."""
@@ -53,11 +54,21 @@ def file_digest(path: Path) -> str:
         return hashlib.sha256(b"").hexdigest()
 
 
-def write_gzip_json(path: Path, document: dict[str, Any]) -> None:
-    """Write compact JSON, gzip-compressed (mtime 0, so identical documents give identical files)."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    data = json.dumps(document, separators=(",", ":"), allow_nan=False).encode()
-    path.write_bytes(gzip.compress(data, mtime=0))
+def read_text(task: Task) -> str | None:
+    """The scenario text of a task (None when the file cannot be read as UTF-8 text; the task records why)."""
+    try:
+        return Path(task.path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError):
+        return None
+
+
+def gzip_json(document: dict[str, Any]) -> bytes:
+    """Compact JSON, gzip-compressed (mtime 0, so identical documents give identical bytes)."""
+    return gzip.compress(json.dumps(document, separators=(",", ":"), allow_nan=False).encode(), mtime=0)
+
+
+Files = dict[str, bytes]
+"""Run files of a task: path relative to the batch folder → contents."""
 
 
 def failure_row(task: Task, error: str) -> dict[str, Any]:
@@ -68,26 +79,26 @@ def failure_row(task: Task, error: str) -> dict[str, Any]:
             "failure_record": f"{FAILURES_DIR}/{task.name}.json.gz"}
 
 
-def run_task(task: Task, out_dir: str, keep_runs: bool, document: Document | None) -> dict[str, Any]:
-    """Run one scenario and return its summary row; every failure becomes a row with its error."""
-    out = Path(out_dir)
+def run_task(task: Task, text: str | None, keep_runs: bool, document: Document | None) -> tuple[dict[str, Any], Files]:
+    """Run one scenario and return its summary row and run files; every failure becomes a row with its error."""
+    record = f"{FAILURES_DIR}/{task.name}.json.gz"
     try:
-        scenario = load_scenario_file(task.path)
+        if text is None:
+            raise ScenarioError(Problem(task.source, "", "cannot read the file as UTF-8 text"))
+        scenario = parse_scenario_text(text, task.source)
         outcome = summarise(scenario)
     except InputError as exc:
         error = "; ".join(str(p) for p in exc.problems)
-        write_gzip_json(out / FAILURES_DIR / f"{task.name}.json.gz", {"source": task.source, "error": error})
-        return failure_row(task, error)
+        return failure_row(task, error), {record: gzip_json({"source": task.source, "error": error})}
     except Exception as exc:  # a defect found by the batch: recorded with its traceback, the batch goes on
         error = f"{type(exc).__name__}: {exc}"
-        write_gzip_json(out / FAILURES_DIR / f"{task.name}.json.gz",
-                        {"source": task.source, "error": error, "traceback": traceback.format_exc()})
-        return failure_row(task, error)
+        return failure_row(task, error), {record: gzip_json({"source": task.source, "error": error,
+                                                              "traceback": traceback.format_exc(), "scenario": text})}
     compact = f"{RUNS_DIR}/{task.name}.compact.json.gz"
-    write_gzip_json(out / compact, outcome.compact)
+    files = {compact: gzip_json(outcome.compact)}
     full = None
     if document is not None and (keep_runs or outcome.collision):
         full = f"{RUNS_DIR}/{task.name}.run.json.gz"
-        write_gzip_json(out / full, document(run_scenario(scenario)))
-    return {"source": task.source, "path": task.path, "sha256": task.sha256, **outcome.row, "compact_run": compact,
-            "full_run": full, "failure_record": None}
+        files[full] = gzip_json(document(run_scenario(scenario)))
+    return ({"source": task.source, "path": task.path, "sha256": task.sha256, **outcome.row, "compact_run": compact,
+             "full_run": full, "failure_record": None}, files)

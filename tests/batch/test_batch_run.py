@@ -1,0 +1,202 @@
+"""The batch runner: same summaries on every executor, failures recorded, interrupted batches resumed."""
+
+from __future__ import annotations
+
+import csv
+import gzip
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pyarrow.parquet as pq
+import pytest
+from batchtools import CROSSING, HEAD_ON, write_scenario
+
+from colav_explain.batch.outcome import summarise
+from colav_explain.batch.runner import JOURNAL, read_journal, run_batch
+from colav_explain.metrics import run_metrics
+from colav_explain.pipeline import run_scenario
+from colav_explain.present.serialize import run_dict
+from colav_explain.scenario.io import load_scenario_file
+from colav_explain.scenario.library import load
+from colav_explain.units import deg
+
+REPO = Path(__file__).resolve().parents[2]
+TIMING = ("planner_time_s", "run_time_s")
+"""Wall-clock columns: the only ones allowed to differ between two runs of the same batch."""
+
+
+def summary(out: Path) -> list[dict]:
+    rows = pq.read_table(out / "summary.parquet").to_pylist()
+    return [{k: v for k, v in r.items() if k not in TIMING} for r in rows]
+
+
+def run_files(out: Path) -> dict[str, bytes]:
+    return {p.name: p.read_bytes() for p in sorted((out / "runs").glob("*"))}
+
+
+@pytest.fixture(scope="module")
+def serial(scenario_dir: Path, tmp_path_factory: pytest.TempPathFactory):
+    out = tmp_path_factory.mktemp("serial")
+    return run_batch([str(scenario_dir)], out, workers=1, quiet=True, document=run_dict)
+
+
+def test_serial_process_pool_and_dask_give_identical_summaries(serial, scenario_dir, tmp_path):
+    from distributed import LocalCluster
+
+    pool = run_batch([str(scenario_dir)], tmp_path / "pool", workers=2, quiet=True, document=run_dict)
+    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
+                           dashboard_address=None)
+    try:
+        on_dask = run_batch([str(scenario_dir)], tmp_path / "dask", workers=2, dask=cluster.scheduler_address,
+                            quiet=True, document=run_dict)
+    finally:
+        cluster.close()
+    assert pool.ran == on_dask.ran == 4
+    expected = summary(serial.out_dir)
+    assert [r["scenario_id"] for r in expected] == ["a-head-on", "b-crossing", "c-broken", "d-bad-speed"]
+    assert summary(pool.out_dir) == expected
+    assert summary(on_dask.out_dir) == expected
+    assert run_files(pool.out_dir) == run_files(serial.out_dir) == run_files(on_dask.out_dir)
+    manifest = json.loads((on_dask.out_dir / "manifest.json").read_text())
+    assert manifest["settings"]["executor"].startswith("dask tcp://127.0.0.1:")
+
+
+def test_broken_files_are_recorded_and_the_batch_goes_on(serial, scenario_dir):
+    rows = {r["scenario_id"]: r for r in serial.rows}
+    assert rows["a-head-on"]["status"] == rows["b-crossing"]["status"] == "ok"
+    broken, bad = rows["c-broken"], rows["d-bad-speed"]
+    assert broken["status"] == bad["status"] == "failed"
+    assert "c-broken.yaml" in broken["error"]
+    assert "d-bad-speed.yaml" in bad["error"] and "targets[0].speed_mps" in bad["error"]
+    record = json.loads(gzip.decompress((serial.out_dir / broken["failure_record"]).read_bytes()))
+    assert record["error"] == broken["error"]
+    assert serial.failed == 2
+
+
+def test_rows_agree_with_the_single_run_command(serial):
+    """Minimum separation, collision and first manoeuvre as `colav-explain run` computes them (run_metrics)."""
+    for row in serial.rows[:2]:
+        scenario = load_scenario_file(row["path"])
+        run = run_scenario(scenario)
+        m = run_metrics(run)
+        assert [t["min_separation_m"] for t in row["targets"]] == pytest.approx(
+            [t.min_separation_m for t in m.targets], abs=1e-9)
+        assert row["collision"] == m.collision is False
+        assert row["first_maneuver_time_s"] == m.first_maneuver_time_s
+        assert row["first_maneuver_course_offset_deg"] == pytest.approx(deg(m.first_maneuver_course_offset_rad))
+        # the decision points are the plans of the run whose chosen behaviour changed to a manoeuvre
+        changed = [p.time_s for prev, p in zip((None, *run.plans), run.plans, strict=False)
+                   if p.maneuvers and (prev is None or (prev.chosen_index != p.chosen_index))]
+        assert row["decision_times_s"] == changed
+        assert row["decision_times_s"][0] == row["first_maneuver_time_s"]
+        own_length = run.plans[0].observation.own.model.length_m
+        for t, spec in zip(row["targets"], scenario.targets, strict=True):
+            assert t["clearance_m"] == pytest.approx(t["min_separation_m"] - (own_length + spec.length_m) / 2)
+        assert row["invariants_ok"] is True and all(row["inv_fact_cheapest"])
+
+
+def test_csv_holds_the_same_rows_as_parquet(serial):
+    with (serial.out_dir / "summary.csv").open(encoding="utf-8") as f:
+        rows = list(csv.DictReader(f))
+    table = pq.read_table(serial.out_dir / "summary.parquet").to_pylist()
+    assert [r["scenario_id"] for r in rows] == [r["scenario_id"] for r in table]
+    assert float(rows[0]["min_clearance_m"]) == table[0]["min_clearance_m"]
+    assert json.loads(rows[0]["targets"])[0]["target_id"] == "TS1"
+    targets = pq.read_table(serial.out_dir / "targets.parquet").to_pylist()
+    assert [(t["scenario_id"], t["situation"]) for t in targets] == [("a-head-on", "head-on"),
+                                                                     ("b-crossing", "crossing-give-way")]
+
+
+def test_compact_run_of_trial_4_is_small_and_faithful(run_by_id):
+    scenario = load("trial-4-crossing-give-way-and-stand-on")
+    compact = summarise(scenario).compact
+    size = len(json.dumps(compact, separators=(",", ":")).encode())
+    assert size < 200_000
+    run = run_by_id("trial-4-crossing-give-way-and-stand-on")
+    assert compact["own_ship"]["north_m"] == [round(float(v), 1) for v in run.own_north_m]
+    assert compact["targets"][1]["east_m"] == [round(float(v), 1) for v in run.targets_east_m[1]]
+    assert len(compact["plans"]) == len(run.plans)
+    for entry, p in zip(compact["plans"], run.plans, strict=True):
+        assert entry["time_s"] == pytest.approx(p.time_s)
+        assert entry["course_offset_deg"] == pytest.approx(deg(p.chosen_course_offset_rad))
+        assert entry["speed_factor"] == p.chosen_speed_factor
+        assert entry["active"] == p.active
+        if p.active:
+            assert entry["total_cost"] == float(p.total_cost[p.chosen_index])
+
+
+def _journal_lines(out: Path) -> list[bytes]:
+    path = out / JOURNAL
+    return path.read_bytes().splitlines(keepends=True) if path.exists() else []
+
+
+def test_an_interrupted_batch_resumes_without_rerunning_finished_scenarios(tmp_path, cli):
+    folder = tmp_path / "in"
+    folder.mkdir()
+    for i in range(4):
+        write_scenario(folder, f"case-{i}", HEAD_ON if i % 2 == 0 else CROSSING)
+    out = tmp_path / "out"
+    args = [sys.executable, "-m", "colav_explain", "batch", str(folder), "--out", str(out), "--workers", "1",
+            "--quiet", "--keep-runs"]
+    proc = subprocess.Popen(args, cwd=REPO, env=dict(os.environ), stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    deadline = time.monotonic() + 120
+    while len(_journal_lines(out)) < 1 and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.05)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait(timeout=30)
+    proc.stdout.close()
+    proc.stderr.close()
+    before = _journal_lines(out)
+    assert 1 <= len(before) < 4, "the batch must really be interrupted mid-way"
+    assert not (out / "summary.parquet").exists()
+    done = [json.loads(line)["scenario_id"] for line in before]
+    # a line cut short by a kill is dropped on resume
+    with (out / JOURNAL).open("ab") as f:
+        f.write(b'{"source": "half a li')
+    result = cli("batch", str(folder), "--out", str(out), "--workers", "1", "--keep-runs")
+    assert result.returncode == 0, result.stderr
+    assert f"resuming: {len(before)} of 4 scenarios already done" in result.stderr
+    after = _journal_lines(out)
+    assert after[: len(before)] == before                       # finished rows untouched, not run again
+    assert len(after) == 4
+    ids = [json.loads(line)["scenario_id"] for line in after]
+    assert sorted(ids) == [f"case-{i}" for i in range(4)] and ids[: len(done)] == done
+    rows = pq.read_table(out / "summary.parquet").to_pylist()
+    assert [r["scenario_id"] for r in rows] == [f"case-{i}" for i in range(4)]
+    assert all(r["status"] == "ok" for r in rows)
+    doc = json.loads(gzip.decompress((out / rows[0]["full_run"]).read_bytes()))
+    assert doc["scenario_id"] == "case-0" and len(doc["plans"]) == 220 // 5 + 1
+    assert (out / "report.html").exists()
+    # a third call has nothing left to do
+    again = cli("batch", str(folder), "--out", str(out), "--workers", "1", "--quiet")
+    assert again.returncode == 0 and _journal_lines(out) == after
+
+
+def test_a_changed_file_is_run_again(tmp_path):
+    folder = tmp_path / "in"
+    folder.mkdir()
+    path = write_scenario(folder, "case", HEAD_ON)
+    first = run_batch([str(folder)], tmp_path / "out", workers=1, quiet=True)
+    path.write_text(path.read_text().replace("duration_s: 220", "duration_s: 200"))
+    second = run_batch([str(folder)], tmp_path / "out", workers=1, quiet=True)
+    assert first.ran == second.ran == 1
+    assert len(read_journal(tmp_path / "out" / JOURNAL)) == 2
+    assert second.rows[0]["sha256"] != first.rows[0]["sha256"]
+
+
+def test_usage_errors_exit_2(cli, tmp_path):
+    missing = cli("batch", str(tmp_path / "nowhere.yaml"), "--out", str(tmp_path / "o"))
+    assert missing.returncode == 2 and "nowhere.yaml" in missing.stderr and "Traceback" not in missing.stderr
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    none = cli("batch", str(empty), "--out", str(tmp_path / "o"))
+    assert none.returncode == 2 and "expected a folder holding scenario files" in none.stderr
+    zero = cli("batch", "trial-1-head-on", "--out", str(tmp_path / "o"), "--workers", "0")
+    assert zero.returncode == 2 and "--workers" in zero.stderr
+    shutil.rmtree(tmp_path / "o", ignore_errors=True)
