@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from batchtools import CROSSING, HEAD_ON, SCENARIO, write_scenario
+from batchtools import CROSSING, HEAD_ON, write_scenario
 
 
 @pytest.fixture(scope="session")
@@ -15,7 +15,5 @@ def scenario_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
     write_scenario(folder, "a-head-on", HEAD_ON)
     write_scenario(folder, "b-crossing", CROSSING)
     (folder / "c-broken.yaml").write_text("format_version: 1\nid: [c-broken\n", encoding="utf-8")
-    (folder / "d-bad-speed.yaml").write_text(
-        SCENARIO.format(id="d-bad-speed", **HEAD_ON).replace("speed_mps: 8.0\n    length_m",
-                                                             "speed_mps: -3.0\n    length_m"), encoding="utf-8")
+    write_scenario(folder, "d-bad-speed", HEAD_ON, target_speed_mps=-3.0)
     return folder

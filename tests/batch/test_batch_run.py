@@ -184,6 +184,7 @@ def test_a_changed_file_is_run_again(tmp_path):
     path = write_scenario(folder, "case", HEAD_ON)
     first = run_batch([str(folder)], tmp_path / "out", workers=1, quiet=True)
     path.write_text(path.read_text().replace("duration_s: 220", "duration_s: 200"))
+    assert "duration_s: 200" in path.read_text()
     second = run_batch([str(folder)], tmp_path / "out", workers=1, quiet=True)
     assert first.ran == second.ran == 1
     assert len(read_journal(tmp_path / "out" / JOURNAL)) == 2
