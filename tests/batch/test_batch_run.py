@@ -6,7 +6,6 @@ import csv
 import gzip
 import json
 import os
-import shutil
 import signal
 import subprocess
 import sys
@@ -19,6 +18,7 @@ from batchtools import CROSSING, HEAD_ON, write_scenario
 
 from colav_explain.batch.outcome import summarise
 from colav_explain.batch.runner import JOURNAL, read_journal, run_batch
+from colav_explain.cli import main
 from colav_explain.metrics import run_metrics
 from colav_explain.pipeline import run_scenario
 from colav_explain.present.serialize import run_dict
@@ -139,21 +139,20 @@ def _journal_lines(out: Path) -> list[bytes]:
 def test_an_interrupted_batch_resumes_without_rerunning_finished_scenarios(tmp_path, cli):
     folder = tmp_path / "in"
     folder.mkdir()
-    for i in range(4):
+    for i in range(3):
         write_scenario(folder, f"case-{i}", HEAD_ON if i % 2 == 0 else CROSSING)
     out = tmp_path / "out"
     args = [sys.executable, "-m", "colav_explain", "batch", str(folder), "--out", str(out), "--workers", "1",
-            "--quiet", "--keep-runs"]
-    proc = subprocess.Popen(args, cwd=REPO, env=dict(os.environ), stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+            "--quiet"]
+    proc = subprocess.Popen(args, cwd=REPO, env=dict(os.environ), stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
     deadline = time.monotonic() + 120
     while len(_journal_lines(out)) < 1 and proc.poll() is None and time.monotonic() < deadline:
         time.sleep(0.05)
     proc.send_signal(signal.SIGKILL)
     proc.wait(timeout=30)
-    proc.stdout.close()
-    proc.stderr.close()
     before = _journal_lines(out)
-    assert 1 <= len(before) < 4, "the batch must really be interrupted mid-way"
+    assert 1 <= len(before) < 3, "the batch must really be interrupted mid-way"
     assert not (out / "summary.parquet").exists()
     done = [json.loads(line)["scenario_id"] for line in before]
     # a line cut short by a kill is dropped on resume
@@ -161,21 +160,29 @@ def test_an_interrupted_batch_resumes_without_rerunning_finished_scenarios(tmp_p
         f.write(b'{"source": "half a li')
     result = cli("batch", str(folder), "--out", str(out), "--workers", "1", "--keep-runs")
     assert result.returncode == 0, result.stderr
-    assert f"resuming: {len(before)} of 4 scenarios already done" in result.stderr
+    assert f"resuming: {len(before)} of 3 scenarios already done" in result.stderr
     after = _journal_lines(out)
     assert after[: len(before)] == before                       # finished rows untouched, not run again
-    assert len(after) == 4
+    assert len(after) == 3
     ids = [json.loads(line)["scenario_id"] for line in after]
-    assert sorted(ids) == [f"case-{i}" for i in range(4)] and ids[: len(done)] == done
+    assert sorted(ids) == [f"case-{i}" for i in range(3)] and ids[: len(done)] == done
     rows = pq.read_table(out / "summary.parquet").to_pylist()
-    assert [r["scenario_id"] for r in rows] == [f"case-{i}" for i in range(4)]
+    assert [r["scenario_id"] for r in rows] == [f"case-{i}" for i in range(3)]
     assert all(r["status"] == "ok" for r in rows)
-    doc = json.loads(gzip.decompress((out / rows[0]["full_run"]).read_bytes()))
-    assert doc["scenario_id"] == "case-0" and len(doc["plans"]) == 220 // 5 + 1
+    assert rows[0]["full_run"] is None                          # run before the interruption, without --keep-runs
+    doc = json.loads(gzip.decompress((out / rows[2]["full_run"]).read_bytes()))
+    assert doc["scenario_id"] == "case-2" and len(doc["plans"]) == 220 // 5 + 1
     assert (out / "report.html").exists()
-    # a third call has nothing left to do
-    again = cli("batch", str(folder), "--out", str(out), "--workers", "1", "--quiet")
-    assert again.returncode == 0 and _journal_lines(out) == after
+    # once more: nothing left to do
+    again = run_batch([str(folder)], out, workers=1, quiet=True)
+    assert again.ran == 0 and _journal_lines(out) == after
+
+
+def test_the_output_folder_inside_an_input_folder_is_not_an_input(tmp_path):
+    write_scenario(tmp_path, "case", HEAD_ON)
+    first = run_batch([str(tmp_path)], tmp_path / "results", workers=1, quiet=True)
+    second = run_batch([str(tmp_path)], tmp_path / "results", workers=1, quiet=True)
+    assert [r["scenario_id"] for r in second.rows] == ["case"] and first.ran == 1 and second.ran == 0
 
 
 def test_a_changed_file_is_run_again(tmp_path):
@@ -191,13 +198,13 @@ def test_a_changed_file_is_run_again(tmp_path):
     assert second.rows[0]["sha256"] != first.rows[0]["sha256"]
 
 
-def test_usage_errors_exit_2(cli, tmp_path):
-    missing = cli("batch", str(tmp_path / "nowhere.yaml"), "--out", str(tmp_path / "o"))
-    assert missing.returncode == 2 and "nowhere.yaml" in missing.stderr and "Traceback" not in missing.stderr
+def test_usage_errors_exit_2(tmp_path, capsys):
+    assert main(["batch", str(tmp_path / "nowhere.yaml"), "--out", str(tmp_path / "o")]) == 2
+    assert "nowhere.yaml: no such scenario file or folder" in capsys.readouterr().err
     empty = tmp_path / "empty"
     empty.mkdir()
-    none = cli("batch", str(empty), "--out", str(tmp_path / "o"))
-    assert none.returncode == 2 and "expected a folder holding scenario files" in none.stderr
-    zero = cli("batch", "trial-1-head-on", "--out", str(tmp_path / "o"), "--workers", "0")
-    assert zero.returncode == 2 and "--workers" in zero.stderr
-    shutil.rmtree(tmp_path / "o", ignore_errors=True)
+    assert main(["batch", str(empty), "--out", str(tmp_path / "o")]) == 2
+    assert "expected a folder holding scenario files" in capsys.readouterr().err
+    assert main(["batch", "trial-1-head-on", "--out", str(tmp_path / "o"), "--workers", "0"]) == 2
+    assert "--workers: expected a positive number of workers, got 0" in capsys.readouterr().err
+    assert not (tmp_path / "o").exists()

@@ -49,7 +49,6 @@ def write_manifest(out: Path, settings: dict[str, Any], tasks: list[Task], finis
         "format": "colav-explain batch manifest", "format_version": 1,
         "package_version": package_version(), "git_commit": git_commit(),
         "python": sys.version.split()[0], "numpy": np.__version__, "platform": platform.platform(),
-        "command": " ".join(["colav-explain", *sys.argv[1:]]) if Path(sys.argv[0]).name != "pytest" else None,
         "settings": settings,
         "seeds": {"simulation": None, "note": "the closed loop draws no random numbers (a run is a pure function "
                                               "of its scenario file); generated scenarios record their generator "

@@ -61,7 +61,7 @@ class _PlanDigest:
     total_cost: float
     costs: dict[str, float]
     situations: list[int]
-    relevant: list[bool]
+    assessed: list[bool]
     tcpa_s: list[float]
 
 
@@ -96,7 +96,7 @@ class _Recorder:
         k = result.chosen_index
         self.plans.append(_PlanDigest(result.time_s, chosen[0], chosen[1], float(result.total_cost[k]),
                                       {n: float(v[k]) for n, v in result.costs.items()},
-                                      result.encounter.situation.tolist(), result.relevant.tolist(),
+                                      result.encounter.situation.tolist(), result.assessed.tolist(),
                                       result.encounter.tcpa_s.tolist()))
         if result.maneuvers and chosen != in_force:
             self.decisions.append((result.time_s, *invariants(result)))
@@ -120,7 +120,7 @@ class Outcome:
 
 
 def _roles(scenario: Scenario, rec: _Recorder, params: SbmpcParams) -> list[int]:
-    """Situation of each target: as the planner held it when the target first became relevant, else at t = 0."""
+    """Situation of each target: as the planner held it when the target was first COLREG-assessed, else at t = 0."""
     s0 = scenario.own_ship
     tg = scenario.targets
     first = classify(s0.north_m, s0.east_m, s0.course_rad, s0.speed_mps, np.array([t.north_m for t in tg]),
@@ -128,7 +128,7 @@ def _roles(scenario: Scenario, rec: _Recorder, params: SbmpcParams) -> list[int]
                      np.array([t.speed_mps for t in tg]), params).situation.tolist()
     out = []
     for i in range(len(tg)):
-        held = next((p.situations[i] for p in rec.plans if p.relevant[i] and p.situations[i]), None)
+        held = next((p.situations[i] for p in rec.plans if p.assessed[i] and p.situations[i]), None)
         out.append(int(held if held is not None else first[i]))
     return out
 
@@ -165,7 +165,7 @@ def summarise(scenario: Scenario, score_params: ScoreParams = DEFAULT_SCORE_PARA
                         **scores.to_dict(), "rule_score": scores.governing})
     first = next((p for p in rec.plans if (p.course_offset_rad, p.speed_factor) != (0.0, 1.0)), None)
     for i, t in enumerate(targets):
-        t["first_action_tcpa_s"] = first.tcpa_s[i] if first is not None and first.relevant[i] else None
+        t["first_action_tcpa_s"] = first.tcpa_s[i] if first is not None and first.assessed[i] else None
     own = end.world.own
     _, cross = leg_coordinates(own.route, own.north_m, own.east_m, own.leg_index)
     nominal_end = (end.course_offset_rad, end.speed_factor) == (0.0, 1.0)

@@ -52,14 +52,23 @@ class BatchResult:
         return sum(bool(r.get("collision")) for r in self.rows)
 
 
-def expand(inputs: Iterable[str]) -> list[Task]:
-    """Scenario files named by files, folders (recursively) or library ids; each file once, in input order."""
+def _inside(path: Path, folder: Path | None) -> bool:
+    return folder is not None and path.resolve().is_relative_to(folder)
+
+
+def expand(inputs: Iterable[str], out_dir: Path | None = None) -> list[Task]:
+    """Scenario files named by files, folders (recursively) or library ids; each file once, in input order.
+
+    Files inside ``out_dir`` (the batch's own output, e.g. its manifest) are never inputs.
+    """
     tasks: list[Task] = []
     seen: set[str] = set()
+    out = out_dir.resolve() if out_dir is not None else None
     for ref in inputs:
         path = Path(ref)
         if path.is_dir():
-            files = sorted(p for p in path.rglob("*") if p.is_file() and p.suffix.lower() in SCENARIO_SUFFIXES)
+            files = sorted(p for p in path.rglob("*") if p.is_file() and p.suffix.lower() in SCENARIO_SUFFIXES
+                           and not _inside(p, out))
             if not files:
                 raise InputError(Problem(ref, "", "expected a folder holding scenario files (.yaml, .yml, .json)"))
         elif path.exists():
@@ -158,8 +167,8 @@ def run_batch(inputs: Iterable[str], out_dir: str | Path, workers: int | None = 
     """
     if workers is not None and workers < 1:
         raise InputError(Problem("--workers", "", f"expected a positive number of workers, got {workers}"))
-    tasks = expand(inputs)
     out = Path(out_dir)
+    tasks = expand(inputs, out)
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
@@ -167,7 +176,7 @@ def run_batch(inputs: Iterable[str], out_dir: str | Path, workers: int | None = 
     workers = workers if workers is not None else os.cpu_count() or 1
     finished = read_journal(out / JOURNAL)
     todo = [t for t in tasks if (t.source, t.sha256) not in finished]
-    settings = {"workers": workers, "executor": describe(workers, dask), "keep_runs": keep_runs,
+    settings = {"workers": workers, "dask": dask, "executor": describe(workers, dask), "keep_runs": keep_runs,
                 "inputs": [t.source for t in tasks]}
     write_manifest(out, settings, tasks, finished=False)
     if not quiet and len(todo) < len(tasks):
