@@ -208,3 +208,13 @@ def test_usage_errors_exit_2(tmp_path, capsys):
     assert main(["batch", "trial-1-head-on", "--out", str(tmp_path / "o"), "--workers", "0"]) == 2
     assert "--workers: expected a positive number of workers, got 0" in capsys.readouterr().err
     assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("dask", [None, "local"])
+def test_every_worker_computes_on_one_thread(dask):
+    from colav_explain.batch.executors import ONE_THREAD, open_executor
+
+    with open_executor(2, dask) as (executor, slots):
+        assert slots == 2
+        futures = [executor.submit(os.getenv, name) for name in ONE_THREAD]
+        assert [f.result(timeout=60) for f in futures] == ["1"] * len(ONE_THREAD)

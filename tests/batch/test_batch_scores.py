@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from colav_explain.batch import scores as sc
 from colav_explain.planner import encounter as enc
@@ -191,3 +193,17 @@ def test_no_encounter_inside_stage_2_gets_only_safety():
     tg = track(0.0, 5000.0, [0.0] * T, [5.0] * T)
     s = score(own, tg, enc.CROSSING_GIVE_WAY)
     assert s.safety == 1.0 and s.governing is None
+
+
+@settings(max_examples=60, deadline=None)
+@given(turn_at=st.integers(0, T - 1), turn_deg=st.floats(-90, 90), slow=st.floats(0.0, 1.0),
+       tn=st.floats(-3000, 3000), te=st.floats(-3000, 3000), tc=st.floats(0, 359), tu=st.floats(0.5, 10),
+       situation=st.sampled_from(range(len(enc.SITUATIONS))))
+def test_every_score_lies_in_0_1(turn_at, turn_deg, slow, tn, te, tc, tu, situation):
+    own = track(0.0, 0.0, [0.0] * turn_at + [turn_deg] * (T - turn_at), [5.0] * turn_at + [5.0 * slow] * (T - turn_at))
+    tg = track(tn, te, [tc] * T, [tu] * T)
+    s = score(own, tg, situation)
+    for name, value in s.to_dict().items():
+        assert value is None or 0.0 <= value <= 1.0, (name, value)
+    inside = np.hypot(tg[0] - own[0], tg[1] - own[1]).min() <= 1900.0
+    assert (s.governing is not None) == (situation != enc.NONE and inside)

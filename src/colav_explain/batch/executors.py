@@ -1,6 +1,6 @@
 """Where the tasks run: in this process, a stdlib process pool, or a Dask cluster, all as ``concurrent.futures``.
 
-Every worker does its numerics on one thread: the variables of :data:`ONE_THREAD` are set in this
+Every worker does its numerics on one thread: the variables of :data:`ONE_THREAD` are set to 1 in this
 process's environment before any worker starts (process-pool workers are spawned, so they inherit them;
 a Dask ``LocalCluster``'s nannies pass them on through ``distributed.nanny.pre-spawn-environ``).
 """
@@ -19,7 +19,7 @@ from colav_explain.errors import InputError, Problem
 ONE_THREAD = {name: "1" for name in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
                                       "NUMBA_NUM_THREADS")}
 """Thread counts of the numeric libraries in every worker."""
-TASKS_PER_WORKER_PROCESS = 200
+TASKS_PER_WORKER_PROCESS = 500
 """A pool worker process is replaced after this many scenarios, so its memory cannot creep."""
 
 
@@ -48,8 +48,7 @@ def describe(workers: int, dask: str | None) -> str:
 @contextmanager
 def open_executor(workers: int, dask: str | None = None) -> Iterator[tuple[Executor, int]]:
     """An executor and how many tasks it runs at once; ``dask`` is ``local`` or a scheduler address."""
-    for name, value in ONE_THREAD.items():
-        os.environ.setdefault(name, value)
+    os.environ.update(ONE_THREAD)
     if dask is not None:
         with _dask_executor(workers, dask) as pair:
             yield pair
