@@ -72,7 +72,7 @@ class _Recorder:
     n_targets: int
     times_s: list[float] = field(default_factory=list)
     own: list[tuple[float, float, float, float]] = field(default_factory=list)
-    targets: list[tuple[list[float], list[float], list[float], list[float]]] = field(default_factory=list)
+    targets: list[tuple[list[float], list[float], list[float]]] = field(default_factory=list)
     plans: list[_PlanDigest] = field(default_factory=list)
     decisions: list[tuple[float, bool, bool, bool]] = field(default_factory=list)
     changes: int = 0
@@ -84,7 +84,7 @@ class _Recorder:
         o, t = world.own, world.targets
         self.times_s.append(world.time_s)
         self.own.append((o.north_m, o.east_m, o.course_rad, o.speed_mps))
-        self.targets.append((t.north_m.tolist(), t.east_m.tolist(), t.course_rad.tolist(), t.speed_mps.tolist()))
+        self.targets.append((t.north_m.tolist(), t.east_m.tolist(), t.course_rad.tolist()))
         self._clock = time.perf_counter()
 
     def on_plan(self, before: LoopState, result: PlanResult) -> None:
@@ -105,9 +105,9 @@ class _Recorder:
     def arrays(self) -> dict[str, np.ndarray]:
         """Own (T,) and target (M, T) time series."""
         own = np.array(self.own).T
-        tg = np.array(self.targets, dtype=float).reshape(len(self.times_s), 4, self.n_targets).transpose(1, 2, 0)
+        tg = np.array(self.targets, dtype=float).reshape(len(self.times_s), 3, self.n_targets).transpose(1, 2, 0)
         return {"t": np.array(self.times_s), "on": own[0], "oe": own[1], "oc": own[2], "ou": own[3],
-                "tn": tg[0], "te": tg[1], "tc": tg[2], "tu": tg[3]}
+                "tn": tg[0], "te": tg[1], "tc": tg[2]}
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -136,7 +136,7 @@ def _roles(scenario: Scenario, rec: _Recorder, params: SbmpcParams) -> list[int]
 def _direction(course_offset_rad: float, speed_factor: float) -> str:
     """The first manoeuvre's direction from the ship's heading."""
     turn = "starboard" if course_offset_rad > 1e-9 else "port" if course_offset_rad < -1e-9 else ""
-    slow = "slow" if speed_factor < 1.0 else ""
+    slow = "stop" if speed_factor == 0.0 else "slow" if speed_factor < 1.0 else ""
     return " and ".join(w for w in (turn, slow) if w) or "none"
 
 
