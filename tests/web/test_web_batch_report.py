@@ -37,6 +37,8 @@ def test_report_opens_offline_and_shows_every_plot(browser, report):
     assert [p["name"] for p in plots] == PLOTS
     for p in plots:
         assert p["complete"] and p["width"] > 200 and p["height"] > 100 and p["shown"] > 200, p
+    means = page.evaluate("[...document.querySelectorAll('#scores tr')].slice(1).map(r => r.innerText.split('\\t'))")
+    assert [m[:2] for m in means] == [["head-on", "1"]]                  # trial 1: one head-on target
     rows = page.evaluate("[...document.querySelectorAll('#worst tr.case')].map(r => r.innerText)")
     assert len(rows) == 2
     assert rows[0].startswith("broken") and "failed" in rows[0]          # failures first

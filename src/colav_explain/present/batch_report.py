@@ -19,6 +19,7 @@ from typing import Any
 from matplotlib.figure import Figure
 
 from colav_explain.batch.manifest import MANIFEST
+from colav_explain.batch.scores import RULE_COLUMNS
 from colav_explain.batch.tables import target_rows
 from colav_explain.planner import encounter as enc
 
@@ -141,6 +142,22 @@ def _worst_table(rows: Sequence[dict[str, Any]]) -> str:
     return f"<table id='worst'>{head}{''.join(body)}</table>"
 
 
+def _score_table(targets: Sequence[dict[str, Any]]) -> str:
+    """Mean of each score, and the smallest clearance, per situation."""
+    head = "".join(f"<th>{html.escape(c)}</th>" for c in ("situation", "targets", "min clearance (m)", *RULE_COLUMNS))
+    body = []
+    for s in _SITUATION_ORDER:
+        group = [t for t in targets if t["situation"] == s]
+        if not group:
+            continue
+        cells = [s, len(group), min(t["clearance_m"] for t in group)]
+        for name in RULE_COLUMNS:
+            values = [float(t[name]) for t in group if t.get(name) is not None]
+            cells.append(sum(values) / len(values) if values else None)
+        body.append("<tr>" + "".join(f"<td>{_fmt(v, 2 if i > 2 else 0)}</td>" for i, v in enumerate(cells)) + "</tr>")
+    return f"<table id='scores'><tr>{head}</tr>{''.join(body)}</table>"
+
+
 def _figure_html(name: str, fig: Figure, caption: str) -> str:
     return (f"<figure><img data-plot='{name}' alt='{html.escape(caption)}' src='data:image/png;base64,{_png(fig)}'>"
             f"<figcaption>{html.escape(caption)}</figcaption></figure>")
@@ -181,6 +198,7 @@ def report_html(rows: Sequence[dict[str, Any]], manifest: dict[str, Any]) -> str
     return (f"<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'><title>colav-explain batch report</title>"
             f"<style>{_CSS}</style></head><body><h1>colav-explain batch report</h1>"
             f"<table id='facts'>{facts_html}</table><h2>Distributions</h2>{''.join(figures)}"
+            f"<h2>Mean scores by situation</h2>{_score_table(targets)}"
             f"<h2>Worst cases</h2><p>Failures first, then collisions, broken explanation invariants, the smallest "
             f"clearance and the lowest rule score. Each command runs from the folder the batch was started in.</p>"
             f"{_worst_table(rows)}<h2>Failures</h2>{failures_html}"
