@@ -218,3 +218,17 @@ def test_every_worker_computes_on_one_thread(dask):
         assert slots == 2
         futures = [executor.submit(os.getenv, name) for name in ONE_THREAD]
         assert [f.result(timeout=60) for f in futures] == ["1"] * len(ONE_THREAD)
+
+
+def test_a_collision_keeps_its_full_run_document(tmp_path):
+    folder = tmp_path / "in"
+    folder.mkdir()
+    write_scenario(folder, "crash", {"target": (40.0, 0.0, 180.0), "duration_s": 20})   # 40 m apart, closing 16 m/s
+    write_scenario(folder, "clear", {"target": (2000.0, 0.0, 180.0), "duration_s": 20})
+    result = run_batch([str(folder)], tmp_path / "out", workers=1, quiet=True, document=run_dict)
+    clear, crash = result.rows
+    assert crash["collision"] is True and crash["min_clearance_m"] < 0 and crash["targets"][0]["safety"] == 0.0
+    assert clear["collision"] is False and clear["full_run"] is None
+    doc = json.loads(gzip.decompress((result.out_dir / crash["full_run"]).read_bytes()))
+    assert doc["metrics"]["collision"] is True and doc["scenario_id"] == "crash"
+    assert result.collisions == 1
