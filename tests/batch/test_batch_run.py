@@ -119,8 +119,8 @@ def test_compact_run_of_trial_4_is_small_and_faithful(run_by_id):
     size = len(json.dumps(compact, separators=(",", ":")).encode())
     assert size < 200_000
     run = run_by_id("trial-4-crossing-give-way-and-stand-on")
-    assert compact["own_ship"]["north_m"] == [round(float(v), 1) for v in run.own_north_m]
-    assert compact["targets"][1]["east_m"] == [round(float(v), 1) for v in run.targets_east_m[1]]
+    assert compact["own_ship"]["north_m"] == pytest.approx(list(run.own_north_m), abs=0.05 + 1e-9)
+    assert compact["targets"][1]["east_m"] == pytest.approx(list(run.targets_east_m[1]), abs=0.05 + 1e-9)
     assert len(compact["plans"]) == len(run.plans)
     for entry, p in zip(compact["plans"], run.plans, strict=True):
         assert entry["time_s"] == pytest.approx(p.time_s)

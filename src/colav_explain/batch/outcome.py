@@ -221,7 +221,7 @@ def _compact(scenario: Scenario, params: SbmpcParams, rec: _Recorder, a: dict[st
                           "situations": [enc.SITUATIONS[c] for c in p.situations]})
 
     def r(values: np.ndarray, nd: int) -> list[float]:
-        return [round(float(v), nd) for v in values]
+        return [float(v) for v in np.round(values, nd)]
 
     return {
         "format": "colav-explain compact run", "format_version": 1, "scenario_id": scenario.id,

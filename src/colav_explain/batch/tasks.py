@@ -64,7 +64,8 @@ def read_text(task: Task) -> str | None:
 
 def gzip_json(document: dict[str, Any]) -> bytes:
     """Compact JSON, gzip-compressed (mtime 0, so identical documents give identical bytes)."""
-    return gzip.compress(json.dumps(document, separators=(",", ":"), allow_nan=False).encode(), mtime=0)
+    text = json.dumps(document, separators=(",", ":"), allow_nan=False)
+    return gzip.compress(text.encode(), compresslevel=6, mtime=0)
 
 
 Files = dict[str, bytes]
