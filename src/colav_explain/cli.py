@@ -72,10 +72,12 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
-    from colav_explain.bench import run_benchmarks
+    from colav_explain.bench import format_report, run_benchmarks
 
-    print(run_benchmarks(repeats=args.repeats))
-    return 0
+    if args.repeats < 1 or args.cold_repeats < 0:
+        raise InputError("bench: expected --repeats >= 1 and --cold-repeats >= 0")
+    report = run_benchmarks(repeats=args.repeats, cold_repeats=args.cold_repeats)
+    return _emit(format_report(report), report, args.json)
 
 
 def _cmd_batch(args: argparse.Namespace) -> int:
@@ -127,7 +129,7 @@ def _cmd_ask(args: argparse.Namespace) -> int:
 def _cmd_serve(args: argparse.Namespace) -> int:
     from colav_explain.present.web.server import serve
 
-    serve(host=args.host, port=args.port, db_path=args.db, scenario=args.scenario)
+    serve(host=args.host, port=args.port, db_path=args.db, scenario=args.scenario, allow_hosts=tuple(args.allow_host))
     return 0
 
 
@@ -170,6 +172,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--port", type=int, default=8765)
     p.add_argument("--db", default=None, help="SQLite file for decisions and study records")
     p.add_argument("--scenario", default="trial-1-head-on", help="scenario the page opens on")
+    p.add_argument("--allow-host", action="append", default=[], metavar="NAME",
+                   help="also answer requests whose Host header names NAME (default: loopback names and --host)")
     p.set_defaults(func=_cmd_serve)
     p = sub.add_parser("render", help="export a PNG snapshot or a GIF of a run")
     p.add_argument("scenario")
@@ -188,8 +192,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--keep-runs", action="store_true", help="keep every full run document (gzip), not only collisions")
     p.add_argument("--quiet", action="store_true", help="no progress bar and no summary lines")
     p.set_defaults(func=_cmd_batch)
-    p = sub.add_parser("bench", help="time the planner and a whole trial run")
-    p.add_argument("--repeats", type=int, default=50)
+    p = sub.add_parser("bench", help="time the planner, a whole trial run, an explanation and the cold start")
+    p.add_argument("--repeats", type=int, default=50, help="calls per planner case (default 50; fewer for the rest)")
+    p.add_argument("--cold-repeats", type=int, default=3, metavar="N",
+                   help="fresh processes per cold-start figure (default 3; 0 skips the cold start)")
+    p.add_argument("--json", metavar="OUT", help="also write the report as JSON to OUT ('-' for stdout only)")
     p.set_defaults(func=_cmd_bench)
     return parser
 

@@ -81,7 +81,7 @@ def expand(inputs: Iterable[str], out_dir: Path | None = None) -> list[Task]:
             source = str(f)
             if source not in seen:
                 seen.add(source)
-                tasks.append(Task(source, str(f.resolve()), file_digest(f)))
+                tasks.append(Task(source, str(f.resolve()), file_digest(source)))
     if not tasks:
         raise InputError(Problem("<inputs>", "", "expected at least one scenario file, folder or library id"))
     return tasks
@@ -134,7 +134,7 @@ def _run_all(executor: Executor, slots: int, todo: list[Task], out: Path, keep_r
             task = next(pending, None)
             if task is None:
                 return
-            running[executor.submit(run_task, task, read_text(task), keep_runs, document)] = task
+            running[executor.submit(run_task, task, *read_text(task.source), keep_runs, document)] = task
 
     fill()
     while running:

@@ -17,9 +17,9 @@ from pathlib import Path
 from typing import Any
 
 from colav_explain.batch.outcome import summarise
-from colav_explain.errors import InputError, Problem, ScenarioError
+from colav_explain.errors import InputError
 from colav_explain.pipeline import RunRecord, run_scenario
-from colav_explain.scenario.io import parse_scenario_text
+from colav_explain.scenario.io import parse_scenario_text, read_bounded
 
 RUNS_DIR = "runs"
 """Sub-folder of the compact run forms and the full run documents."""
@@ -46,20 +46,18 @@ class Task:
         return f"{Path(self.source).stem}-{hashlib.sha1(self.source.encode()).hexdigest()[:8]}"
 
 
-def file_digest(path: Path) -> str:
-    """SHA-256 of a file's bytes (an unreadable file gets the digest of nothing; its task records the error)."""
+def read_text(source: str) -> tuple[str | None, str | None]:
+    """(text, None) of a scenario file read within the scenario limits, or (None, the reason it cannot be read)."""
     try:
-        return hashlib.sha256(path.read_bytes()).hexdigest()
-    except OSError:
-        return hashlib.sha256(b"").hexdigest()
+        return read_bounded(Path(source)), None
+    except InputError as exc:
+        return None, "; ".join(str(p) for p in exc.problems)
 
 
-def read_text(task: Task) -> str | None:
-    """The scenario text of a task (None when the file cannot be read as UTF-8 text; the task records why)."""
-    try:
-        return Path(task.path).read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError):
-        return None
+def file_digest(source: str) -> str:
+    """SHA-256 of a file's text (of the reason it cannot be read, for a file that cannot be read)."""
+    text, error = read_text(source)
+    return hashlib.sha256((text if text is not None else f"unreadable: {error}").encode()).hexdigest()
 
 
 def gzip_json(document: dict[str, Any]) -> bytes:
@@ -80,12 +78,14 @@ def failure_row(task: Task, error: str) -> dict[str, Any]:
             "failure_record": f"{FAILURES_DIR}/{task.name}.json.gz"}
 
 
-def run_task(task: Task, text: str | None, keep_runs: bool, document: Document | None) -> tuple[dict[str, Any], Files]:
+def run_task(task: Task, text: str | None, read_error: str | None, keep_runs: bool,
+             document: Document | None) -> tuple[dict[str, Any], Files]:
     """Run one scenario and return its summary row and run files; every failure becomes a row with its error."""
     record = f"{FAILURES_DIR}/{task.name}.json.gz"
+    if text is None:
+        error = read_error or f"{task.source}: cannot read the file"
+        return failure_row(task, error), {record: gzip_json({"source": task.source, "error": error})}
     try:
-        if text is None:
-            raise ScenarioError(Problem(task.source, "", "cannot read the file as UTF-8 text"))
         scenario = parse_scenario_text(text, task.source)
         outcome = summarise(scenario)
     except InputError as exc:
