@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
+import json
 import os
-import resource
+import signal
 import subprocess
 import sys
 import tempfile
-import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -18,7 +18,22 @@ MEMORY_LIMIT_BYTES = 1_000_000_000
 WALL_LIMIT_S = 300.0
 """Wall-clock time after which a call counts as hung (a blocked read uses no CPU)."""
 ADDRESS_SPACE_BYTES = 4_000_000_000
-"""Hard address-space cap of the child, a safety net for the machine (the RSS bound is the assertion)."""
+"""Hard address-space cap of the CLI process, a safety net for the machine (the RSS bound is the assertion)."""
+
+_WRAPPER = f"""
+import json, os, resource, subprocess, sys
+def limits():
+    resource.setrlimit(resource.RLIMIT_CPU, ({CPU_LIMIT_S + 5}, {CPU_LIMIT_S + 10}))
+    resource.setrlimit(resource.RLIMIT_AS, ({ADDRESS_SPACE_BYTES}, {ADDRESS_SPACE_BYTES}))
+child = subprocess.Popen([sys.executable, "-m", "colav_explain", *sys.argv[2:]], preexec_fn=limits)
+_, status, usage = os.wait4(child.pid, 0)
+child.returncode = 0
+with open(sys.argv[1], "w") as f:
+    json.dump({{"code": os.waitstatus_to_exitcode(status), "cpu_s": usage.ru_utime + usage.ru_stime,
+               "rss": usage.ru_maxrss * 1024}}, f)
+"""
+"""A small process between the tests and the CLI: Linux counts the resident size a child had before
+``exec`` in its peak, so the CLI is started from this small wrapper, not from the large test process."""
 
 
 @dataclass(frozen=True)
@@ -38,35 +53,25 @@ class Outcome:
                 f"{self.max_rss_bytes / 1e6:.0f} MB; stderr: {self.stderr[-600:]}")
 
 
-def _limits() -> None:
-    resource.setrlimit(resource.RLIMIT_CPU, (CPU_LIMIT_S + 5, CPU_LIMIT_S + 10))
-    resource.setrlimit(resource.RLIMIT_AS, (ADDRESS_SPACE_BYTES, ADDRESS_SPACE_BYTES))
-
-
 def run_cli(*args: str, cwd: Path) -> Outcome:
-    """``python -m colav_explain ARGS`` with CPU, memory and wall-clock limits; its rusage from ``wait4``."""
+    """``colav-explain ARGS`` (``python -m``) with CPU, memory and wall-clock limits; its rusage from ``wait4``."""
     env = {k: v for k, v in os.environ.items() if k != "COLAV_EXPLAIN_DEBUG"}
     env["OPENBLAS_NUM_THREADS"] = "1"
-    with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err:
-        proc = subprocess.Popen([sys.executable, "-m", "colav_explain", *args], cwd=cwd, env=env, stdout=out,
-                                stderr=err, stdin=subprocess.DEVNULL, preexec_fn=_limits)
-        deadline = time.monotonic() + WALL_LIMIT_S
-        while True:
-            pid, status, usage = os.wait4(proc.pid, os.WNOHANG)
-            if pid:
-                code: int | None = os.waitstatus_to_exitcode(status)
-                break
-            if time.monotonic() > deadline:
-                proc.kill()
-                _, status, usage = os.wait4(proc.pid, 0)
-                code = None
-                break
-            time.sleep(0.02)
-        proc.returncode = -1  # reaped here; keeps Popen from waiting again
-        out.seek(0)
-        err.seek(0)
-        return Outcome(tuple(args), code, usage.ru_utime + usage.ru_stime, usage.ru_maxrss * 1024,
-                       out.read().decode(errors="replace"), err.read().decode(errors="replace"))
+    with tempfile.TemporaryDirectory() as tmp:
+        report, out_path, err_path = Path(tmp, "report.json"), Path(tmp, "out"), Path(tmp, "err")
+        with out_path.open("wb") as out, err_path.open("wb") as err:
+            proc = subprocess.Popen([sys.executable, "-c", _WRAPPER, str(report), *args], cwd=cwd, env=env,
+                                    stdout=out, stderr=err, stdin=subprocess.DEVNULL, start_new_session=True)
+            try:
+                proc.wait(timeout=WALL_LIMIT_S)
+            except subprocess.TimeoutExpired:
+                os.killpg(proc.pid, signal.SIGKILL)
+                proc.wait()
+        stdout, stderr = out_path.read_text(errors="replace"), err_path.read_text(errors="replace")
+        if not report.exists():
+            return Outcome(tuple(args), None, float("nan"), 0, stdout, stderr)
+        usage = json.loads(report.read_text())
+        return Outcome(tuple(args), usage["code"], usage["cpu_s"], usage["rss"], stdout, stderr)
 
 
 def assert_bounded(outcome: Outcome, allowed: tuple[int, ...] = (0, 2)) -> None:
