@@ -188,6 +188,14 @@ class _Served:
         match = re.search(r"http://\S+:(\d+)", line)
         assert match, line
         self.url = f"http://127.0.0.1:{match.group(1)}"
+        deadline = time.monotonic() + 60  # the address is printed before uvicorn starts accepting
+        while True:
+            try:
+                httpx.get(self.url + "/api/config", timeout=5.0)
+                break
+            except httpx.TransportError:
+                assert time.monotonic() < deadline, "serve did not start"
+                time.sleep(0.1)
 
 
 def _answer_until_killed(url: str, acknowledged: list[dict[str, Any]], sessions: list[str],
