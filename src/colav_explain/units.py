@@ -28,6 +28,11 @@ def mps_to_knots(speed_mps: float) -> float:
     return speed_mps / KNOT_MPS
 
 
+def knots_to_mps(speed_kn: float) -> float:
+    """Knots to metres per second."""
+    return speed_kn * KNOT_MPS
+
+
 def wrap_to_pi(angle_rad: ArrayLike) -> NDArray[np.float64]:
     """Wrap angles to [-π, π) (vectorised)."""
     return (np.asarray(angle_rad, dtype=float) + np.pi) % (2.0 * np.pi) - np.pi

@@ -21,6 +21,7 @@ from colav_explain.planner.report import (
     trajectory_indices,
 )
 from colav_explain.planner.sbmpc import PlanResult
+from colav_explain.scenario.geo import GeoFrame
 from colav_explain.units import course_deg_0_360
 
 RUN_FORMAT_VERSION = 1
@@ -72,11 +73,26 @@ def metrics_dict(metrics: RunMetrics) -> dict[str, Any]:
     }
 
 
+def _with_geo(doc: dict[str, Any], run: RunRecord) -> dict[str, Any]:
+    """Add ``origin`` and per-time ``lat_deg``/``lon_deg`` of every ship (7 decimals, about 1 cm) to a run document."""
+    origin = run.scenario.origin
+    if origin is None:
+        return doc
+    frame = GeoFrame(origin.lat_deg, origin.lon_deg)
+    doc["origin"] = {"lat_deg": origin.lat_deg, "lon_deg": origin.lon_deg}
+    ships = [(doc["own_ship"], run.own_north_m, run.own_east_m)]
+    ships += [(doc["targets"][i], run.targets_north_m[i], run.targets_east_m[i]) for i in range(len(run.target_ids))]
+    for ship, north, east in ships:
+        lat, lon = frame.to_geo(north, east)
+        ship["lat_deg"], ship["lon_deg"] = rounded(lat, 7), rounded(lon, 7)
+    return doc
+
+
 def run_dict(run: RunRecord) -> dict[str, Any]:
     """The whole run document."""
     s = run.scenario
     own0 = run.plans[0].observation.own if run.plans else None
-    return {
+    return _with_geo({
         "format_version": RUN_FORMAT_VERSION,
         "scenario_id": s.id, "title": s.title, "description": s.description,
         "params": run.params.to_dict(),
@@ -99,7 +115,7 @@ def run_dict(run: RunRecord) -> dict[str, Any]:
         } for i, tid in enumerate(run.target_ids)],
         "plans": [plan_dict(p) for p in run.plans],
         "metrics": metrics_dict(run_metrics(run)),
-    }
+    }, run)
 
 
 def dumps(document: dict[str, Any]) -> str:

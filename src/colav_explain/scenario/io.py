@@ -11,11 +11,22 @@ import math
 from pathlib import Path
 from typing import Annotated, Any
 
+import numpy as np
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from colav_explain.errors import Problem, ScenarioError
-from colav_explain.scenario.model import OwnShipSpec, Route, Scenario, TargetSpec
+from colav_explain.scenario.geo import GeoFrame
+from colav_explain.scenario.model import (
+    GeoOrigin,
+    OwnShipSpec,
+    Route,
+    Scenario,
+    TargetRoute,
+    TargetSpec,
+    TargetTrack,
+)
+from colav_explain.scenario.motion import route_state, track_state
 from colav_explain.units import rad
 
 FORMAT_VERSION = 1
@@ -25,14 +36,23 @@ Finite = Annotated[float, Field(strict=True, allow_inf_nan=False)]
 NonNegative = Annotated[float, Field(strict=True, ge=0.0, allow_inf_nan=False)]
 Positive = Annotated[float, Field(strict=True, gt=0.0, allow_inf_nan=False)]
 Point = tuple[Finite, Finite]
+Latitude = Annotated[float, Field(strict=True, ge=-90.0, le=90.0, allow_inf_nan=False)]
+Longitude = Annotated[float, Field(strict=True, ge=-180.0, le=180.0, allow_inf_nan=False)]
+LatLon = tuple[Latitude, Longitude]
 
 
 class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", strict=False, frozen=True)
 
 
+class _OriginIn(_Strict):
+    lat_deg: Latitude
+    lon_deg: Longitude
+
+
 class _RouteIn(_Strict):
-    waypoints_m: list[Point] = Field(min_length=2)
+    waypoints_m: list[Point] | None = Field(default=None, min_length=2)
+    waypoints_deg: list[LatLon] | None = Field(default=None, min_length=2)
     speed_mps: Positive
     lookahead_m: Positive | None = None
     acceptance_radius_m: Positive | None = None
@@ -40,19 +60,37 @@ class _RouteIn(_Strict):
 
 class _OwnShipIn(_Strict):
     model: str
-    position_m: Point
+    position_m: Point | None = None
+    position_deg: LatLon | None = None
     course_deg: Finite
     speed_mps: NonNegative
     route: _RouteIn
 
 
+class _TrackPointIn(_Strict):
+    time_s: Finite
+    position_m: Point | None = None
+    position_deg: LatLon | None = None
+    course_deg: Finite | None = None
+    speed_mps: NonNegative | None = None
+
+
+class _TargetRouteIn(_Strict):
+    waypoints_m: list[Point] | None = Field(default=None, min_length=2)
+    waypoints_deg: list[LatLon] | None = Field(default=None, min_length=2)
+    speeds_mps: list[Positive] = Field(min_length=1)
+
+
 class _TargetIn(_Strict):
     id: Annotated[str, Field(min_length=1)]
-    position_m: Point
-    course_deg: Finite
-    speed_mps: NonNegative
+    position_m: Point | None = None
+    position_deg: LatLon | None = None
+    course_deg: Finite | None = None
+    speed_mps: NonNegative | None = None
     length_m: Positive = 20.0
     width_m: Positive = 5.0
+    track: list[_TrackPointIn] | None = Field(default=None, min_length=2)
+    route: _TargetRouteIn | None = None
 
 
 class _ScenarioIn(_Strict):
@@ -62,6 +100,7 @@ class _ScenarioIn(_Strict):
     description: str = ""
     duration_s: Positive
     time_step_s: Positive
+    origin: _OriginIn | None = None
     own_ship: _OwnShipIn
     targets: list[_TargetIn] = Field(default_factory=list)
     planner: dict[str, Any] = Field(default_factory=dict)
@@ -111,42 +150,163 @@ def _parse_text(text: str, source: str) -> Any:
         raise ScenarioError(Problem(source, "", f"malformed YAML{where}: {what}")) from None
 
 
-def _semantic_problems(doc: _ScenarioIn, source: str) -> list[Problem]:
-    problems: list[Problem] = []
+class _Resolver:
+    """Turns the document's positions (metres or degrees) into NED metres, collecting every problem."""
+
+    def __init__(self, origin: _OriginIn | None, source: str) -> None:
+        self.frame = GeoFrame(origin.lat_deg, origin.lon_deg) if origin is not None else None
+        self.source = source
+        self.problems: list[Problem] = []
+
+    def problem(self, key_path: str, message: str) -> None:
+        self.problems.append(Problem(self.source, key_path, message))
+
+    def point(self, metres: tuple[float, float] | None, degrees: tuple[float, float] | None, key: str,
+              name: str = "position") -> tuple[float, float] | None:
+        """One position from ``{key}.{name}_m`` or ``{key}.{name}_deg`` (exactly one of them)."""
+        prefix = f"{key}.{name}" if key else name
+        if (metres is None) == (degrees is None):
+            self.problem(f"{prefix}_m", f"expected exactly one of {name}_m ([north, east] in metres) or "
+                                        f"{name}_deg ([latitude, longitude] in degrees)")
+            return None
+        if metres is not None:
+            return float(metres[0]), float(metres[1])
+        assert degrees is not None
+        if self.frame is None:
+            self.problem(f"{prefix}_deg", "a position in degrees needs the top-level origin: {lat_deg, lon_deg}")
+            return None
+        north, east = self.frame.to_ned(degrees[0], degrees[1])
+        return float(north), float(east)
+
+    def points(self, metres: list[Point] | None, degrees: list[LatLon] | None,
+               key: str) -> list[tuple[float, float]] | None:
+        """A list of waypoints from ``{key}.waypoints_m`` or ``{key}.waypoints_deg``."""
+        if (metres is None) == (degrees is None):
+            self.problem(f"{key}.waypoints_m", "expected exactly one of waypoints_m ([north, east] in metres) or "
+                                               "waypoints_deg ([latitude, longitude] in degrees)")
+            return None
+        if metres is not None:
+            out = [(float(n), float(e)) for n, e in metres]
+        else:
+            assert degrees is not None
+            if self.frame is None:
+                self.problem(f"{key}.waypoints_deg", "waypoints in degrees need the top-level origin: "
+                                                     "{lat_deg, lon_deg}")
+                return None
+            out = [self.point(None, d, "") or (0.0, 0.0) for d in degrees]
+        for i in range(1, len(out)):
+            if math.dist(out[i], out[i - 1]) < 1.0:
+                self.problem(f"{key}.waypoints_{'m' if metres is not None else 'deg'}[{i}]",
+                             "waypoint repeats the previous one; expected legs at least 1 m long")
+        return out
+
+    def course(self, course_deg: float, at: tuple[float, float]) -> float:
+        """A course in radians: a true course turned to the grid in a geographic scenario, else as given."""
+        if self.frame is None:
+            return rad(course_deg)
+        lat, lon = self.frame.to_geo(at[0], at[1])
+        return self.frame.grid_course_rad(course_deg, float(lat), float(lon))
+
+
+def _frozen(values: list[float]) -> Any:
+    out = np.array(values, dtype=float)
+    out.setflags(write=False)
+    return out
+
+
+def _track(points: list[_TrackPointIn], key: str, r: _Resolver) -> TargetTrack | None:
+    times = [p.time_s for p in points]
+    bad = [i for i in range(1, len(times)) if times[i] <= times[i - 1]]
+    for i in bad:
+        r.problem(f"{key}[{i}].time_s", f"expected times strictly increasing, got {times[i]:g} s after "
+                                        f"{times[i - 1]:g} s")
+    if times[0] > 0.0:
+        r.problem(f"{key}[0].time_s", f"expected the track to start at or before t = 0 s, got {times[0]:g} s")
+    reported = [p.course_deg is not None and p.speed_mps is not None for p in points]
+    if any(reported) and not all(reported):
+        r.problem(key, "expected course_deg and speed_mps on every track point or on none")
+    places = [r.point(p.position_m, p.position_deg, f"{key}[{i}]") for i, p in enumerate(points)]
+    if bad or times[0] > 0.0 or None in places or (any(reported) and not all(reported)):
+        return None
+    north = [p[0] for p in places if p is not None]
+    east = [p[1] for p in places if p is not None]
+    if not all(reported):
+        return TargetTrack(_frozen(times), _frozen(north), _frozen(east))
+    course = [r.course(float(p.course_deg or 0.0), (n, e)) for p, n, e in zip(points, north, east, strict=True)]
+    return TargetTrack(_frozen(times), _frozen(north), _frozen(east), _frozen(course),
+                       _frozen([float(p.speed_mps or 0.0) for p in points]))
+
+
+def _target_route(route: _TargetRouteIn, key: str, r: _Resolver) -> TargetRoute | None:
+    waypoints = r.points(route.waypoints_m, route.waypoints_deg, key)
+    if waypoints is None:
+        return None
+    if len(route.speeds_mps) != len(waypoints) - 1:
+        r.problem(f"{key}.speeds_mps", f"expected one speed per leg ({len(waypoints) - 1}), "
+                                       f"got {len(route.speeds_mps)}")
+        return None
+    return TargetRoute(tuple(waypoints), tuple(float(v) for v in route.speeds_mps))
+
+
+def _target(t: _TargetIn, key: str, r: _Resolver) -> TargetSpec | None:
+    moving = [name for name in ("track", "route") if getattr(t, name) is not None]
+    if moving:
+        given = [k for k in ("position_m", "position_deg", "course_deg", "speed_mps") if getattr(t, k) is not None]
+        for k in given:
+            r.problem(f"{key}.{k}", f"not allowed with {moving[0]} (the {moving[0]} gives the state at t = 0)")
+        if len(moving) > 1:
+            r.problem(f"{key}.route", "expected either track or route, not both")
+        if given or len(moving) > 1:
+            return None
+        track = _track(t.track, f"{key}.track", r) if t.track is not None else None
+        route = _target_route(t.route, f"{key}.route", r) if t.route is not None else None
+        if track is None and route is None:
+            return None
+        n, e, c, u = track_state(track, 0.0) if track is not None else route_state(route, 0.0)  # type: ignore[arg-type]
+        return TargetSpec(t.id, n, e, c, u, t.length_m, t.width_m, track=track, route=route)
+    missing = [k for k in ("course_deg", "speed_mps") if getattr(t, k) is None]
+    for k in missing:
+        r.problem(f"{key}.{k}", "required key is missing (or give a track or a route)")
+    place = r.point(t.position_m, t.position_deg, key)
+    if place is None or missing:
+        return None
+    return TargetSpec(t.id, place[0], place[1], r.course(float(t.course_deg or 0.0), place), float(t.speed_mps or 0.0),
+                      t.length_m, t.width_m)
+
+
+def _to_model(doc: _ScenarioIn, source: str) -> tuple[Scenario | None, list[Problem]]:
+    r = _Resolver(doc.origin, source)
+    own = doc.own_ship
+    start = r.point(own.position_m, own.position_deg, "own_ship")
+    waypoints = r.points(own.route.waypoints_m, own.route.waypoints_deg, "own_ship.route")
+    targets = [_target(t, f"targets[{i}]", r) for i, t in enumerate(doc.targets)]
     seen: dict[str, int] = {}
     for i, target in enumerate(doc.targets):
         if target.id in seen:
-            problems.append(Problem(source, f"targets[{i}].id",
-                                    f"duplicate target id {target.id!r} (also targets[{seen[target.id]}].id); "
-                                    "expected unique ids"))
+            r.problem(f"targets[{i}].id", f"duplicate target id {target.id!r} (also targets[{seen[target.id]}].id); "
+                                          "expected unique ids")
         seen.setdefault(target.id, i)
-        gap_m = math.dist(target.position_m, doc.own_ship.position_m)
-        if gap_m < target.length_m / 2.0 + 5.0:
-            problems.append(Problem(source, f"targets[{i}].position_m",
-                                    f"target starts {gap_m:.1f} m from the own ship, on top of it; expected a "
-                                    "start position clear of the own ship"))
-    waypoints = doc.own_ship.route.waypoints_m
-    for i in range(1, len(waypoints)):
-        if math.dist(waypoints[i], waypoints[i - 1]) < 1.0:
-            problems.append(Problem(source, f"own_ship.route.waypoints_m[{i}]",
-                                    "waypoint repeats the previous one; expected legs at least 1 m long"))
+    for i, spec in enumerate(targets):
+        if spec is None or start is None:
+            continue
+        gap_m = math.dist((spec.north_m, spec.east_m), start)
+        if gap_m < spec.length_m / 2.0 + 5.0:
+            where = "track" if spec.track else "route" if spec.route else \
+                "position_m" if doc.targets[i].position_m is not None else "position_deg"
+            r.problem(f"targets[{i}].{where}", f"target starts {gap_m:.1f} m from the own ship, on top of it; "
+                                               "expected a start position clear of the own ship")
     if doc.time_step_s > doc.duration_s:
-        problems.append(Problem(source, "time_step_s", "time step is longer than duration_s"))
-    return problems
-
-
-def _to_model(doc: _ScenarioIn, source: str) -> Scenario:
-    own = doc.own_ship
-    route = Route(tuple((float(n), float(e)) for n, e in own.route.waypoints_m), own.route.speed_mps,
-                  own.route.lookahead_m, own.route.acceptance_radius_m)
+        r.problem("time_step_s", "time step is longer than duration_s")
+    if r.problems or start is None or waypoints is None or None in targets:
+        return None, r.problems
+    route = Route(tuple(waypoints), own.route.speed_mps, own.route.lookahead_m, own.route.acceptance_radius_m)
+    origin = GeoOrigin(doc.origin.lat_deg, doc.origin.lon_deg) if doc.origin is not None else None
     return Scenario(
         format_version=doc.format_version, id=doc.id, title=doc.title, description=doc.description,
         duration_s=doc.duration_s, time_step_s=doc.time_step_s,
-        own_ship=OwnShipSpec(own.model, own.position_m[0], own.position_m[1], rad(own.course_deg),
-                             own.speed_mps, route),
-        targets=tuple(TargetSpec(t.id, t.position_m[0], t.position_m[1], rad(t.course_deg), t.speed_mps,
-                                 t.length_m, t.width_m) for t in doc.targets),
-        planner=dict(doc.planner), source=source)
+        own_ship=OwnShipSpec(own.model, start[0], start[1], r.course(own.course_deg, start), own.speed_mps, route),
+        targets=tuple(t for t in targets if t is not None), planner=dict(doc.planner), source=source,
+        origin=origin), []
 
 
 def parse_scenario(data: Any, source: str) -> Scenario:
@@ -157,13 +317,13 @@ def parse_scenario(data: Any, source: str) -> Scenario:
         doc = _ScenarioIn.model_validate(data)
     except ValidationError as exc:
         raise ScenarioError([Problem(source, _key_path(e["loc"]), _describe(e)) for e in exc.errors()]) from None
-    problems = _semantic_problems(doc, source)
+    scenario, problems = _to_model(doc, source)
     stem = Path(source).stem
     if Path(source).suffix.lower() in {".yaml", ".yml", ".json"} and stem != doc.id:
         problems.append(Problem(source, "id", f"id {doc.id!r} does not match the file name; expected {stem!r}"))
-    if problems:
+    if problems or scenario is None:
         raise ScenarioError(problems)
-    return _to_model(doc, source)
+    return scenario
 
 
 def load_scenario_file(path: str | Path) -> Scenario:

@@ -7,7 +7,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
-from colav_explain.scenario.model import Scenario
+from colav_explain.scenario.model import Scenario, TargetSpec
+from colav_explain.sim import target_motion
 from colav_explain.sim.guidance import RouteGeometry, guide, update_leg
 from colav_explain.sim.state import Observation, OwnShipState, TargetStates
 from colav_explain.sim.vessel_models import get_model, rk4_step
@@ -20,6 +21,8 @@ class World:
     time_s: float
     own: OwnShipState
     targets: TargetStates
+    target_specs: tuple[TargetSpec, ...] = ()
+    """How each target moves (its track or route, if any); empty: every target straight."""
 
 
 def initial_world(scenario: Scenario) -> World:
@@ -36,7 +39,7 @@ def initial_world(scenario: Scenario) -> World:
     targets = TargetStates.build(tuple(x.id for x in t), [x.north_m for x in t], [x.east_m for x in t],
                                  [x.course_rad for x in t], [x.speed_mps for x in t], [x.length_m for x in t],
                                  [x.width_m for x in t])
-    return World(0.0, own, targets)
+    return World(0.0, own, targets, t)
 
 
 def observe(world: World) -> Observation:
@@ -52,15 +55,12 @@ def autopilot_references(world: World) -> tuple[float, float, int]:
 
 
 def step(world: World, course_offset_rad: float, speed_factor: float, dt_s: float) -> World:
-    """Advance by ``dt_s``: the own ship under LOS + offsets (RK4), the targets in straight lines."""
+    """Advance by ``dt_s``: the own ship under LOS + offsets (RK4), the targets by their kind of motion."""
     course_ref, speed_ref, leg = autopilot_references(world)
     own = world.own
     n, e, c, u = rk4_step(own.north_m, own.east_m, own.course_rad, own.speed_mps, course_ref + course_offset_rad,
                           speed_ref * speed_factor, own.model, dt_s)
     new_own = replace(own, north_m=float(n), east_m=float(e), course_rad=float(c), speed_mps=float(u), leg_index=leg)
-    tg = world.targets
-    vn, ve = tg.velocity()
-    new_targets = TargetStates.build(tg.ids, tg.north_m + vn * dt_s, tg.east_m + ve * dt_s, tg.course_rad,
-                                     tg.speed_mps, tg.length_m, tg.width_m)
-    return World(world.time_s + dt_s, new_own, new_targets)
+    new_targets = target_motion.advance(world.targets, world.target_specs, world.time_s, dt_s)
+    return World(world.time_s + dt_s, new_own, new_targets, world.target_specs)
 

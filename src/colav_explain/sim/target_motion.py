@@ -1,0 +1,37 @@
+"""How targets move, one small function per kind of motion: straight, along a recorded track, along a route.
+
+Each returns the targets' states at the new time; the planner only ever sees the resulting position and
+velocity (and predicts straight lines from them), as a real CAS fed by AIS would.
+"""
+
+from __future__ import annotations
+
+from colav_explain.scenario.model import TargetSpec
+from colav_explain.scenario.motion import route_state, track_state
+from colav_explain.sim.state import TargetStates
+
+
+def straight(targets: TargetStates, dt_s: float) -> TargetStates:
+    """Every target one step along its constant velocity."""
+    vn, ve = targets.velocity()
+    return TargetStates.build(targets.ids, targets.north_m + vn * dt_s, targets.east_m + ve * dt_s,
+                              targets.course_rad, targets.speed_mps, targets.length_m, targets.width_m)
+
+
+def follow_motions(moved: TargetStates, specs: tuple[TargetSpec, ...], time_s: float) -> TargetStates:
+    """``moved`` with each target that has a track or a route put at its state at ``time_s``."""
+    if not any(s.track is not None or s.route is not None for s in specs):
+        return moved
+    north, east = moved.north_m.copy(), moved.east_m.copy()
+    course, speed = moved.course_rad.copy(), moved.speed_mps.copy()
+    for i, spec in enumerate(specs):
+        if spec.track is not None:
+            north[i], east[i], course[i], speed[i] = track_state(spec.track, time_s)
+        elif spec.route is not None:
+            north[i], east[i], course[i], speed[i] = route_state(spec.route, time_s)
+    return TargetStates.build(moved.ids, north, east, course, speed, moved.length_m, moved.width_m)
+
+
+def advance(targets: TargetStates, specs: tuple[TargetSpec, ...], time_s: float, dt_s: float) -> TargetStates:
+    """The targets at ``time_s + dt_s``: straight ones dead-reckoned, the others put on their track or route."""
+    return follow_motions(straight(targets, dt_s), specs, time_s + dt_s)
