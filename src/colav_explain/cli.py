@@ -11,9 +11,12 @@ import os
 import sys
 from collections.abc import Sequence
 from pathlib import Path
-from typing import NoReturn
+from typing import TYPE_CHECKING, NoReturn
 
-from colav_explain.errors import ColavError, InputError
+from colav_explain.errors import ColavError, InputError, Problem
+
+if TYPE_CHECKING:
+    from colav_explain.scenario.picture import PictureOptions
 
 
 class _Parser(argparse.ArgumentParser):
@@ -123,6 +126,104 @@ def _cmd_render(args: argparse.Namespace) -> int:
     return 0
 
 
+def _iso_time(text: str | None, option: str) -> float | None:
+    """An ISO 8601 time (UTC unless it says otherwise) as UNIX seconds."""
+    if text is None:
+        return None
+    from datetime import UTC, datetime
+
+    try:
+        when = datetime.fromisoformat(text)
+    except ValueError:
+        raise InputError(Problem(option, "", f"expected an ISO 8601 time such as 2025-01-01T00:00:00Z, "
+                                             f"got {text!r}")) from None
+    return (when if when.tzinfo else when.replace(tzinfo=UTC)).timestamp()
+
+
+def _planner_overrides(path: str | None) -> dict[str, object]:
+    if path is None:
+        return {}
+    import yaml
+
+    try:
+        data = yaml.safe_load(Path(path).read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
+        raise InputError(Problem(path, "", f"cannot read the planner settings: {exc}")) from None
+    if not isinstance(data, dict):
+        raise InputError(Problem(path, "", "expected a mapping of planner parameters (as under a scenario's planner)"))
+    return data
+
+
+def _picture_options(args: argparse.Namespace) -> PictureOptions:
+    from colav_explain.scenario.picture import PictureOptions
+    from colav_explain.units import knots_to_mps
+
+    stem = Path(args.out).stem
+    return PictureOptions(own_mmsi=args.own_mmsi, at_unix_s=_iso_time(args.at, "--at"), duration_s=args.duration,
+                          max_age_s=args.max_age, model=args.model, planner=_planner_overrides(args.planner),
+                          route_speed_mps=None if args.route_speed_kn is None else knots_to_mps(args.route_speed_kn),
+                          scenario_id=stem, title=f"AIS picture from {Path(args.file).name}")
+
+
+def _finish_import(document: dict[str, object], out: str, read: str, skipped: dict[str, int],
+                   notes: list[str]) -> int:
+    """Validate the imported document as a scenario file named ``out``, write it and report what was left out."""
+    from colav_explain.pipeline import build_params
+    from colav_explain.scenario.io import dump_document, parse_scenario
+
+    scenario = parse_scenario(document, out)
+    build_params(scenario)
+    _write(dump_document(document).rstrip("\n"), out)
+    print(f"{out}: own ship and {len(scenario.targets)} targets, {scenario.duration_s:g} s (read {read})")
+    for why, n in sorted(skipped.items(), key=lambda kv: (-kv[1], kv[0])):
+        print(f"  skipped {n}: {why}")
+    for note in notes:
+        print(f"  note: {note}")
+    return 0
+
+
+def _cmd_import_nmea(args: argparse.Namespace) -> int:
+    from colav_explain.scenario.nmea import import_nmea
+
+    picture, sentences = import_nmea(args.file, _picture_options(args))
+    return _finish_import(picture.document, args.out, f"{sentences} sentences", picture.skipped, picture.notes)
+
+
+def _cmd_export_nmea(args: argparse.Namespace) -> int:
+    from colav_explain.present.nmea_export import ExportOptions, export_nmea, run_document
+    from colav_explain.scenario.model import GeoOrigin
+
+    options = ExportOptions(interval_s=args.interval, own_mmsi=args.own_mmsi)
+    start = _iso_time(args.start, "--start")
+    if start is not None:
+        options = ExportOptions(args.interval, round(start), args.own_mmsi)
+    if args.origin is not None:
+        try:
+            lat, lon = (float(v) for v in args.origin.split(","))
+        except ValueError:
+            raise InputError(Problem("--origin", "", f"expected LAT,LON in degrees, got {args.origin!r}")) from None
+        if not (-90 <= lat <= 90 and -180 <= lon <= 180):
+            raise InputError(Problem("--origin", "", f"expected latitude −90…90 and longitude −180…180, got "
+                                                     f"{args.origin!r}"))
+        options = ExportOptions(options.interval_s, options.start_unix_s, options.own_mmsi, GeoOrigin(lat, lon))
+    lines = export_nmea(run_document(args.source), options)
+    _write("\n".join(lines), args.out)
+    print(f"{args.out}: {len(lines)} NMEA sentences")
+    return 0
+
+
+def _import_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--out", required=True, help="scenario file to write (.yaml); its name is the scenario id")
+    p.add_argument("--at", metavar="ISO_TIME", help="scenario start (default: the own ship's first report)")
+    p.add_argument("--duration", type=float, metavar="SECONDS", help="default: up to the own ship's last report")
+    p.add_argument("--max-age", type=float, default=180.0, metavar="SECONDS",
+                   help="ships whose last report before the start is older are stale and left out (default 180)")
+    p.add_argument("--model", help="own-ship vessel model (default: nearest the own ship's AIS length)")
+    p.add_argument("--planner", metavar="FILE", help="YAML mapping of planner settings (not carried by AIS)")
+    p.add_argument("--route-speed-kn", type=float, metavar="KNOTS",
+                   help="the own ship's planned speed (not carried by AIS; default: its SOG at the start)")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every sub-command."""
     parser = _Parser(prog="colav-explain", description="Contrastive explanations for an SB-MPC collision "
@@ -163,6 +264,23 @@ def build_parser() -> argparse.ArgumentParser:
                    help="PNG: snapshot time (default: the first decision point); GIF: start time (default 0)")
     p.add_argument("--palette", default="dusk", choices=["day", "dusk", "night"])
     p.set_defaults(func=_cmd_render)
+    p = sub.add_parser("import", help="make a scenario from recorded traffic (NMEA/AIS)")
+    imports = p.add_subparsers(dest="format", required=True, parser_class=_Parser)
+    q = imports.add_parser("nmea", help="AIVDM/AIVDO sentences (types 1/2/3, 5, 18, 19, 24) with tag-block times")
+    q.add_argument("file")
+    q.add_argument("--own-mmsi", type=int, help="the own ship (default: the AIVDO reports' MMSI)")
+    _import_args(q)
+    q.set_defaults(func=_cmd_import_nmea)
+    p = sub.add_parser("export", help="write a run as NMEA for a chart plotter")
+    exports = p.add_subparsers(dest="format", required=True, parser_class=_Parser)
+    q = exports.add_parser("nmea", help="own ship as AIVDO, targets as AIVDM (types 1 and 5), route as WPL/RTE")
+    q.add_argument("source", metavar="RUN_OR_SCENARIO", help="a run document (.json) or a scenario id or file")
+    q.add_argument("--out", required=True)
+    q.add_argument("--interval", type=int, default=5, metavar="SECONDS", help="position report interval (default 5)")
+    q.add_argument("--start", metavar="ISO_TIME", help="time of the run's t = 0 (default 2025-01-01T00:00:00Z)")
+    q.add_argument("--own-mmsi", type=int, default=257_999_000, help="targets get the following MMSIs")
+    q.add_argument("--origin", metavar="LAT,LON", help="where a run in plain metres is placed (default 63.44,10.40)")
+    q.set_defaults(func=_cmd_export_nmea)
     p = sub.add_parser("bench", help="time the planner and a whole trial run")
     p.add_argument("--repeats", type=int, default=50)
     p.set_defaults(func=_cmd_bench)

@@ -344,3 +344,8 @@ def load_scenario_file(path: str | Path) -> Scenario:
 def parse_scenario_text(text: str, source: str) -> Scenario:
     """Validate scenario text (YAML or JSON by ``source``'s suffix), e.g. an uploaded file."""
     return parse_scenario(_parse_text(text, source), source)
+
+
+def dump_document(document: dict[str, Any]) -> str:
+    """Scenario document text (YAML, keys in the document's order) as the importers write it."""
+    return yaml.safe_dump(document, sort_keys=False, allow_unicode=True, width=120)
