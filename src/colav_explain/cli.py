@@ -189,6 +189,13 @@ def _cmd_import_nmea(args: argparse.Namespace) -> int:
     return _finish_import(picture.document, args.out, f"{sentences} sentences", picture.skipped, picture.notes)
 
 
+def _cmd_import_trafficgen(args: argparse.Namespace) -> int:
+    from colav_explain.scenario.trafficgen import import_trafficgen
+
+    picture = import_trafficgen(args.file, Path(args.out).stem, model=args.model, duration_s=args.duration)
+    return _finish_import(picture.document, args.out, "1 traffic situation", picture.skipped, picture.notes)
+
+
 def _cmd_export_nmea(args: argparse.Namespace) -> int:
     from colav_explain.present.nmea_export import ExportOptions, export_nmea, run_document
     from colav_explain.scenario.model import GeoOrigin
@@ -271,6 +278,13 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--own-mmsi", type=int, help="the own ship (default: the AIVDO reports' MMSI)")
     _import_args(q)
     q.set_defaults(func=_cmd_import_nmea)
+    q = imports.add_parser("trafficgen", help="a DNV maritime-schema TrafficSituation (JSON, lat/lon, knots)")
+    q.add_argument("file")
+    q.add_argument("--out", required=True, help="scenario file to write (.yaml); its name is the scenario id")
+    q.add_argument("--model", help="own-ship vessel model (default: nearest the own ship's length)")
+    q.add_argument("--duration", type=float, metavar="SECONDS",
+                   help="default: the own ship's time along its route, at most 3600 s")
+    q.set_defaults(func=_cmd_import_trafficgen)
     p = sub.add_parser("export", help="write a run as NMEA for a chart plotter")
     exports = p.add_subparsers(dest="format", required=True, parser_class=_Parser)
     q = exports.add_parser("nmea", help="own ship as AIVDO, targets as AIVDM (types 1 and 5), route as WPL/RTE")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -86,7 +87,7 @@ def test_bad_degree_keys_name_the_key(change, key_path):
 
 def test_a_geographic_copy_of_trial_1_decides_the_same(scenario_by_id, run_by_id, tmp_path):
     original = scenario_by_id("trial-1-head-on")
-    doc = yaml.safe_load(open(original.source, encoding="utf-8"))
+    doc = yaml.safe_load(Path(original.source).read_text(encoding="utf-8"))
     own, target = doc["own_ship"], doc["targets"][0]
 
     def degrees(point):
@@ -111,6 +112,7 @@ def test_a_geographic_copy_of_trial_1_decides_the_same(scenario_by_id, run_by_id
     assert document["origin"] == {"lat_deg": FRAME.lat_deg, "lon_deg": FRAME.lon_deg}
     lat, lon = FRAME.to_geo(reference.targets_north_m[0], reference.targets_east_m[0])
     np.testing.assert_allclose(document["targets"][0]["lat_deg"], lat, atol=2e-7)
+    np.testing.assert_allclose(document["targets"][0]["lon_deg"], lon, atol=2e-7)
     np.testing.assert_allclose(document["own_ship"]["lon_deg"][-1], FRAME.to_geo(run.own_north_m[-1],
                                                                                   run.own_east_m[-1])[1], atol=2e-7)
     assert "origin" not in run_dict(reference)

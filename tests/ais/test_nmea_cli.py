@@ -1,0 +1,52 @@
+"""The real ``colav-explain export nmea`` / ``import nmea`` commands: files, summaries, exit codes."""
+
+from __future__ import annotations
+
+import yaml
+
+
+def test_export_then_import_with_the_cli(cli, tmp_path):
+    nmea, out = tmp_path / "t1.nmea", tmp_path / "t1-ais.yaml"
+    done = cli("export", "nmea", "trial-1-head-on", "--out", str(nmea), "--interval", "10")
+    assert done.returncode == 0, done.stderr
+    lines = nmea.read_text(encoding="ascii").splitlines()
+    assert lines[0].split("\\")[2].startswith("$ECWPL") and any("!AIVDO" in x for x in lines)
+    times = [int(x.split("c:")[1].split(",")[0]) for x in lines]
+    assert times == sorted(times) and times[-1] - times[0] == 400
+    done = cli("import", "nmea", str(nmea), "--out", str(out), "--route-speed-kn", "15.5508")
+    assert done.returncode == 0, done.stderr
+    assert "own ship and 1 targets" in done.stdout and "telemetron" in done.stdout
+    doc = yaml.safe_load(out.read_text(encoding="utf-8"))
+    assert doc["id"] == "t1-ais" and doc["targets"][0]["id"] == "TS1"
+    assert cli("validate", str(out)).returncode == 0
+    ran = cli("run", str(out))
+    assert ran.returncode == 0 and "first manoeuvre: t = 95.0 s" in ran.stdout
+
+
+def test_import_reports_bad_input_with_exit_2(cli, tmp_path):
+    junk = tmp_path / "junk.nmea"
+    junk.write_bytes(b"\x00\xff garbage\n!AIVDM,1,1,,A,13n30V@02LPgicbTCn;JS8L1P000,0*FF\n")
+    done = cli("import", "nmea", str(junk), "--out", str(tmp_path / "x.yaml"))
+    assert done.returncode == 2
+    assert "no usable AIS position report" in done.stderr and "bad checksum" in done.stderr
+    assert "Traceback" not in done.stderr
+    missing = cli("import", "nmea", str(tmp_path / "none.nmea"), "--out", str(tmp_path / "x.yaml"))
+    assert missing.returncode == 2 and "cannot read the file" in missing.stderr
+    nmea = tmp_path / "t.nmea"
+    assert cli("export", "nmea", "trial-1-head-on", "--out", str(nmea)).returncode == 0
+    bad_at = cli("import", "nmea", str(nmea), "--out", str(tmp_path / "x.yaml"), "--at", "yesterday")
+    assert bad_at.returncode == 2 and "--at" in bad_at.stderr
+    early = cli("import", "nmea", str(nmea), "--out", str(tmp_path / "x.yaml"), "--at", "2020-01-01T00:00:00Z")
+    assert early.returncode == 2 and "no report at or shortly before" in early.stderr
+    bad_interval = cli("export", "nmea", "trial-1-head-on", "--out", str(nmea), "--interval", "0")
+    assert bad_interval.returncode == 2 and "--interval" in bad_interval.stderr
+
+
+def test_export_a_run_document(cli, tmp_path):
+    run_json, nmea = tmp_path / "run.json", tmp_path / "run.nmea"
+    assert cli("run", "trial-2-crossing", "--json", str(run_json)).returncode == 0
+    done = cli("export", "nmea", str(run_json), "--out", str(nmea), "--origin", "59.9,10.7",
+               "--start", "2026-05-01T12:00:00Z")
+    assert done.returncode == 0, done.stderr
+    first = nmea.read_text(encoding="ascii").splitlines()[0]
+    assert "c:1777636800" in first and "5954.0000" in first
