@@ -189,6 +189,18 @@ def _cmd_import_nmea(args: argparse.Namespace) -> int:
     return _finish_import(picture.document, args.out, f"{sentences} sentences", picture.skipped, picture.notes)
 
 
+def _cmd_import_ais_csv(args: argparse.Namespace) -> int:
+    from colav_explain.scenario.ais_csv import read_ais_csv
+    from colav_explain.scenario.picture import build_picture
+
+    reports, statics, skipped, rows = read_ais_csv(args.file, args.own_mmsi)
+    if not reports:
+        raise InputError(Problem(args.file, "", f"no usable AIS position report in {rows} rows"))
+    picture = build_picture(reports, statics, [], _picture_options(args))
+    picture.skipped.update(skipped)
+    return _finish_import(picture.document, args.out, f"{rows} rows", picture.skipped, picture.notes)
+
+
 def _cmd_import_trafficgen(args: argparse.Namespace) -> int:
     from colav_explain.scenario.trafficgen import import_trafficgen
 
@@ -278,6 +290,11 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--own-mmsi", type=int, help="the own ship (default: the AIVDO reports' MMSI)")
     _import_args(q)
     q.set_defaults(func=_cmd_import_nmea)
+    q = imports.add_parser("ais-csv", help="AIS CSV (MarineCadastre, Danish Maritime Authority, generic columns)")
+    q.add_argument("file")
+    q.add_argument("--own-mmsi", type=int, required=True, help="the own ship")
+    _import_args(q)
+    q.set_defaults(func=_cmd_import_ais_csv)
     q = imports.add_parser("trafficgen", help="a DNV maritime-schema TrafficSituation (JSON, lat/lon, knots)")
     q.add_argument("file")
     q.add_argument("--out", required=True, help="scenario file to write (.yaml); its name is the scenario id")

@@ -34,8 +34,8 @@ def angle_deg(a_rad, b_rad):
     return abs(math.degrees(math.remainder(a_rad - b_rad, 2 * math.pi)))
 
 
-def imported(scenario_id, original):
-    lines = export_nmea(run_dict(run_scenario(original)))
+def imported(scenario_id, original, run):
+    lines = export_nmea(run_dict(run, with_plans=False))
     decoded = decode_lines(lines)
     assert not decoded.skipped
     picture = build_picture(decoded.reports, decoded.statics, decoded.route_deg, PictureOptions(
@@ -49,7 +49,7 @@ def imported(scenario_id, original):
 def test_round_trip_through_nmea(scenario_id, scenario_by_id, run_by_id):
     original = scenario_by_id(scenario_id)
     run = run_by_id(scenario_id)
-    back = imported(scenario_id, original)
+    back = imported(scenario_id, original, run)
     own, own0 = back.own_ship, original.own_ship
     assert math.dist(to_original_frame(back, own.north_m, own.east_m), (own0.north_m, own0.east_m)) < 1.0
     assert abs(mps_to_knots(own.speed_mps - own0.speed_mps)) <= 0.1

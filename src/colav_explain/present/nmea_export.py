@@ -116,7 +116,7 @@ def run_document(ref: str) -> dict[str, Any]:
             raise InputError(Problem(ref, "", f"cannot read the run document: {exc}")) from None
         if isinstance(data, dict) and "times_s" in data and "own_ship" in data:
             return data
-    return run_dict(run_scenario(load(ref)))
+    return run_dict(run_scenario(load(ref)), with_plans=False)
 
 
 def export_nmea(run: dict[str, Any], options: ExportOptions = ExportOptions()) -> list[str]:

@@ -88,8 +88,8 @@ def _with_geo(doc: dict[str, Any], run: RunRecord) -> dict[str, Any]:
     return doc
 
 
-def run_dict(run: RunRecord) -> dict[str, Any]:
-    """The whole run document."""
+def run_dict(run: RunRecord, with_plans: bool = True) -> dict[str, Any]:
+    """The whole run document (``with_plans=False``: without ``plans``, for exports that need only the tracks)."""
     s = run.scenario
     own0 = run.plans[0].observation.own if run.plans else None
     return _with_geo({
@@ -113,7 +113,7 @@ def run_dict(run: RunRecord) -> dict[str, Any]:
             "course_deg": [round(course_deg_0_360(float(c)), 3) for c in run.targets_course_rad[i]],
             "speed_mps": rounded(run.targets_speed_mps[i], 3),
         } for i, tid in enumerate(run.target_ids)],
-        "plans": [plan_dict(p) for p in run.plans],
+        "plans": [plan_dict(p) for p in run.plans] if with_plans else [],
         "metrics": metrics_dict(run_metrics(run)),
     }, run)
 

@@ -133,8 +133,21 @@ def _route_sentence(body: str, decoded: Decoded) -> None:
         decoded.skipped["unsupported route sentence"] += 1
 
 
-def _not_available(value: float, sentinel: float) -> bool:
-    return value >= sentinel - 1e-6
+def position_problem(lat: float, lon: float, sog_kn: float, cog_deg: float) -> str | None:
+    """Why a reported position cannot be used (AIS "not available" values, out of range), or None."""
+    values = (lat, lon, sog_kn, cog_deg)
+    if not all(math.isfinite(v) for v in values):
+        return "speed or course not available" if all(math.isfinite(v) for v in values[:2]) else \
+            "position not available"
+    if abs(lat - 91.0) < 1e-6 or abs(lon - 181.0) < 1e-6:
+        return "position not available"
+    if not (-90.0 <= lat <= 90.0 and -180.0 <= lon <= 180.0):
+        return "impossible position"
+    if sog_kn >= SOG_NOT_AVAILABLE_KN - 1e-6 or abs(cog_deg - COG_NOT_AVAILABLE_DEG) < 1e-6:
+        return "speed or course not available"
+    if not 0.0 <= cog_deg < COG_NOT_AVAILABLE_DEG or sog_kn < 0.0:
+        return "impossible course" if sog_kn >= 0.0 else "impossible speed"
+    return None
 
 
 def _message(sentence: AISSentence, time_s: float | None, decoded: Decoded) -> None:
@@ -156,14 +169,9 @@ def _message(sentence: AISSentence, time_s: float | None, decoded: Decoded) -> N
         decoded.skipped["position without a time (no tag block)"] += 1
         return
     lat, lon, sog, cog = float(msg.lat), float(msg.lon), float(msg.speed), float(msg.course)
-    if abs(lat - 91.0) < 1e-6 or abs(lon - 181.0) < 1e-6:
-        decoded.skipped["position not available"] += 1
-    elif not (-90.0 <= lat <= 90.0 and -180.0 <= lon <= 180.0):
-        decoded.skipped["impossible position"] += 1
-    elif _not_available(sog, SOG_NOT_AVAILABLE_KN) or _not_available(cog, COG_NOT_AVAILABLE_DEG):
-        decoded.skipped["speed or course not available"] += 1
-    elif cog > COG_NOT_AVAILABLE_DEG:
-        decoded.skipped["impossible course"] += 1
+    problem = position_problem(lat, lon, sog, cog)
+    if problem:
+        decoded.skipped[problem] += 1
     else:
         decoded.reports.append(Report(mmsi, time_s, lat, lon, sog, cog, sentence.type == "VDO"))
 

@@ -16,11 +16,17 @@ from functools import lru_cache
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from pyproj import Transformer
+from pyproj import Geod, Transformer
 
 from colav_explain.units import rad, wrap_to_pi
 
 Array = NDArray[np.float64]
+_WGS84 = Geod(ellps="WGS84")
+
+
+def distance_m(lat1_deg: float, lon1_deg: float, lat2_deg: float, lon2_deg: float) -> float:
+    """Geodesic distance between two WGS 84 positions (m)."""
+    return float(_WGS84.inv(lon1_deg, lat1_deg, lon2_deg, lat2_deg)[2])
 
 
 @lru_cache(maxsize=32)

@@ -15,7 +15,7 @@ from typing import Any
 
 from colav_explain.errors import InputError, Problem
 from colav_explain.scenario.ais import Report, Static
-from colav_explain.scenario.geo import GeoFrame
+from colav_explain.scenario.geo import GeoFrame, distance_m
 from colav_explain.units import KNOT_MPS, knots_to_mps
 
 MAX_SPEED_KN = 60.0
@@ -66,9 +66,8 @@ def _clean_tracks(reports: Iterable[Report], skipped: Counter[str]) -> dict[int,
             continue
         if track:
             prev = track[-1]
-            frame = GeoFrame(prev.lat_deg, prev.lon_deg)
-            north, east = frame.to_ned(r.lat_deg, r.lon_deg)
-            if math.hypot(float(north), float(east)) > MAX_SPEED_KN * KNOT_MPS * (r.time_s - prev.time_s) + 50.0:
+            reach_m = MAX_SPEED_KN * KNOT_MPS * (r.time_s - prev.time_s) + 50.0
+            if distance_m(prev.lat_deg, prev.lon_deg, r.lat_deg, r.lon_deg) > reach_m:
                 skipped["impossible jump from the previous report"] += 1
                 continue
         if r.sog_kn > MAX_SPEED_KN:
@@ -194,8 +193,7 @@ def build_picture(reports: list[Report], statics: dict[int, Static], route_deg: 
             continue
         target = _target(mmsi, track, at, at + duration, statics.get(mmsi), used, notes)
         here = target.get("position_deg") or target["track"][0]["position_deg"]
-        gap = GeoFrame(start[0], start[1]).to_ned(*here)
-        if math.hypot(float(gap[0]), float(gap[1])) < target["length_m"] / 2.0 + 5.0:
+        if distance_m(start[0], start[1], *here) < target["length_m"] / 2.0 + 5.0:
             skipped["ship on top of the own ship"] += 1
             used.discard(target["id"])
             continue

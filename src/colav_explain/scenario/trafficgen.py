@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from colav_explain.errors import InputError, Problem
-from colav_explain.scenario.geo import GeoFrame
+from colav_explain.scenario.geo import GeoFrame, distance_m
 from colav_explain.scenario.picture import DEFAULT_LENGTH_M, DEFAULT_WIDTH_M, MODEL_LENGTHS_M, TIME_STEP_S, Picture
 from colav_explain.units import knots_to_mps
 
@@ -74,8 +74,7 @@ def _ship(r: _Reader, ship: Any, path: str) -> dict[str, Any]:
 
 
 def _gap_m(a: list[float], b: list[float]) -> float:
-    north, east = GeoFrame(a[0], a[1]).to_ned(b[0], b[1])
-    return math.hypot(float(north), float(east))
+    return distance_m(a[0], a[1], b[0], b[1])
 
 
 def _target(ship: dict[str, Any], index: int, used: set[str], notes: list[str]) -> dict[str, Any]:
