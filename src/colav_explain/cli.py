@@ -115,7 +115,15 @@ def _cmd_ask(args: argparse.Namespace) -> int:
 def _cmd_serve(args: argparse.Namespace) -> int:
     from colav_explain.present.web.server import serve
 
-    serve(host=args.host, port=args.port, db_path=args.db, scenario=args.scenario)
+    udp = None
+    if args.nmea_udp is not None:
+        from colav_explain.present.web.live import parse_address
+
+        udp = parse_address(args.nmea_udp, args.nmea_allow_remote)
+    if args.live_period <= 0:
+        raise InputError(Problem("--live-period", "", f"expected a period > 0 s, got {args.live_period:g}"))
+    serve(host=args.host, port=args.port, db_path=args.db, scenario=args.scenario, nmea_udp=udp,
+          nmea_own_mmsi=args.nmea_own_mmsi, live_period_s=args.live_period)
     return 0
 
 
@@ -275,6 +283,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--port", type=int, default=8765)
     p.add_argument("--db", default=None, help="SQLite file for decisions and study records")
     p.add_argument("--scenario", default="trial-1-head-on", help="scenario the page opens on")
+    p.add_argument("--nmea-udp", metavar="HOST:PORT",
+                   help="keep a live picture from NMEA arriving on this UDP address, e.g. 127.0.0.1:10110")
+    p.add_argument("--nmea-own-mmsi", type=int, help="the own ship in the live feed (default: the AIVDO reports)")
+    p.add_argument("--nmea-allow-remote", action="store_true", help="allow a non-loopback --nmea-udp address")
+    p.add_argument("--live-period", type=float, default=5.0, metavar="SECONDS",
+                   help="how often the live picture is planned and explained (default 5 s, the planner period)")
     p.set_defaults(func=_cmd_serve)
     p = sub.add_parser("render", help="export a PNG snapshot or a GIF of a run")
     p.add_argument("scenario")

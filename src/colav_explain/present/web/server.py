@@ -216,9 +216,21 @@ def bind_socket(host: str, port: int) -> socket.socket:
 
 
 def serve(host: str = "127.0.0.1", port: int = 8765, db_path: str | None = None,
-          scenario: str = DEFAULT_SCENARIO) -> None:
-    """Serve the interface until interrupted; prints the address it listens on."""
+          scenario: str = DEFAULT_SCENARIO, nmea_udp: tuple[str, int] | None = None,
+          nmea_own_mmsi: int | None = None, live_period_s: float = 5.0) -> None:
+    """Serve the interface until interrupted; prints the address it listens on.
+
+    With ``nmea_udp`` (host, port) it also keeps a live picture from the NMEA arriving there (``live.py``).
+    """
     app = create_app(db_path=db_path, default_scenario=scenario)
+    if nmea_udp is not None:
+        from colav_explain.present.web.live import LiveFeed, install_live, listen_udp
+
+        feed, stop = LiveFeed(own_mmsi=nmea_own_mmsi), threading.Event()
+        udp = listen_udp(feed, nmea_udp[0], nmea_udp[1], stop)
+        install_live(app, feed)
+        threading.Thread(target=feed.run, args=(stop, live_period_s), daemon=True, name="live-planner").start()
+        print(f"colav-explain: live picture from NMEA on udp://{nmea_udp[0]}:{udp.getsockname()[1]}", flush=True)
     sock = bind_socket(host, port)
     shown = f"[{host}]" if ":" in host else host
     if host not in LOOPBACK:
