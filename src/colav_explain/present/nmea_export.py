@@ -99,8 +99,7 @@ def _position_sentence(mmsi: int, lat: float, lon: float, cog_deg: float, sog_kn
 
 def _ships(run: dict[str, Any]) -> list[dict[str, Any]]:
     own = run["own_ship"]
-    ships = [{"name": "OWN SHIP", "own": True, "length_m": own["length_m"] or 10.0,
-              "width_m": own["width_m"] or 3.0, "series": own}]
+    ships = [{"name": "OWN SHIP", "own": True, "length_m": own["length_m"], "width_m": own["width_m"], "series": own}]
     ships += [{"name": t["id"], "own": False, "length_m": t["length_m"], "width_m": t["width_m"], "series": t}
               for t in run["targets"]]
     return ships

@@ -260,9 +260,12 @@ def _target(t: _TargetIn, key: str, r: _Resolver) -> TargetSpec | None:
             return None
         track = _track(t.track, f"{key}.track", r) if t.track is not None else None
         route = _target_route(t.route, f"{key}.route", r) if t.route is not None else None
-        if track is None and route is None:
+        if track is not None:
+            n, e, c, u = track_state(track, 0.0)
+        elif route is not None:
+            n, e, c, u = route_state(route, 0.0)
+        else:
             return None
-        n, e, c, u = track_state(track, 0.0) if track is not None else route_state(route, 0.0)  # type: ignore[arg-type]
         return TargetSpec(t.id, n, e, c, u, t.length_m, t.width_m, track=track, route=route)
     missing = [k for k in ("course_deg", "speed_mps") if getattr(t, k) is None]
     for k in missing:
