@@ -75,10 +75,12 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 
 def _cmd_bench(args: argparse.Namespace) -> int:
-    from colav_explain.bench import run_benchmarks
+    from colav_explain.bench import format_report, run_benchmarks
 
-    print(run_benchmarks(repeats=args.repeats))
-    return 0
+    if args.repeats < 1 or args.cold_repeats < 0:
+        raise InputError("bench: expected --repeats >= 1 and --cold-repeats >= 0")
+    report = run_benchmarks(repeats=args.repeats, cold_repeats=args.cold_repeats)
+    return _emit(format_report(report), report, args.json)
 
 
 def _explain_args(p: argparse.ArgumentParser) -> None:
@@ -123,7 +125,8 @@ def _cmd_serve(args: argparse.Namespace) -> int:
     if args.live_period <= 0:
         raise InputError(Problem("--live-period", "", f"expected a period > 0 s, got {args.live_period:g}"))
     serve(host=args.host, port=args.port, db_path=args.db, scenario=args.scenario, nmea_udp=udp,
-          nmea_own_mmsi=args.nmea_own_mmsi, live_period_s=args.live_period)
+          nmea_own_mmsi=args.nmea_own_mmsi, live_period_s=args.live_period,
+          allow_hosts=tuple(args.allow_host))
     return 0
 
 
@@ -283,6 +286,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--port", type=int, default=8765)
     p.add_argument("--db", default=None, help="SQLite file for decisions and study records")
     p.add_argument("--scenario", default="trial-1-head-on", help="scenario the page opens on")
+    p.add_argument("--allow-host", action="append", default=[], metavar="NAME",
+                   help="also answer requests whose Host header names NAME (default: loopback names and --host)")
     p.add_argument("--nmea-udp", metavar="HOST:PORT",
                    help="keep a live picture from NMEA arriving on this UDP address, e.g. 127.0.0.1:10110")
     p.add_argument("--nmea-own-mmsi", type=int, help="the own ship in the live feed (default: the AIVDO reports)")
@@ -326,8 +331,11 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--own-mmsi", type=int, default=257_999_000, help="targets get the following MMSIs")
     q.add_argument("--origin", metavar="LAT,LON", help="where a run in plain metres is placed (default 63.44,10.40)")
     q.set_defaults(func=_cmd_export_nmea)
-    p = sub.add_parser("bench", help="time the planner and a whole trial run")
-    p.add_argument("--repeats", type=int, default=50)
+    p = sub.add_parser("bench", help="time the planner, a whole trial run, an explanation and the cold start")
+    p.add_argument("--repeats", type=int, default=50, help="calls per planner case (default 50; fewer for the rest)")
+    p.add_argument("--cold-repeats", type=int, default=3, metavar="N",
+                   help="fresh processes per cold-start figure (default 3; 0 skips the cold start)")
+    p.add_argument("--json", metavar="OUT", help="also write the report as JSON to OUT ('-' for stdout only)")
     p.set_defaults(func=_cmd_bench)
     return parser
 
