@@ -97,14 +97,14 @@ def _emit(text: str, doc: dict[str, object], json_out: str | None) -> int:
 
 
 def _cmd_explain(args: argparse.Namespace) -> int:
-    from colav_explain.explain.api import explain_command
+    from colav_explain.present.commands import explain_command
 
     return _emit(*explain_command(args.scenario, at_time_s=args.at, alternative=args.alternative, foil=args.foil,
                                   horizon_s=args.limit), args.json)
 
 
 def _cmd_ask(args: argparse.Namespace) -> int:
-    from colav_explain.explain.api import ask_command
+    from colav_explain.present.commands import ask_command
 
     return _emit(*ask_command(args.scenario, args.question, at_time_s=args.at), args.json)
 

@@ -81,24 +81,33 @@ def initial_state(scenario: Scenario) -> LoopState:
 
 
 def simulate(state: LoopState, params: SbmpcParams, dt_s: float, until_s: float,
-             stop: Callable[[PlanResult], bool] | None = None,
+             stop: Callable[[LoopState, PlanResult], bool] | None = None,
              on_step: Callable[[World], None] | None = None,
              on_plan: Callable[[LoopState, PlanResult], None] | None = None,
-             skip_inactive: bool = False) -> tuple[LoopState, PlanResult | None]:
-    """Run the closed loop from ``state`` until ``until_s`` or until ``stop(plan)`` is true.
+             skip_inactive: bool = False,
+             override: Callable[[float], tuple[float, float] | None] | None = None) -> tuple[LoopState,
+                                                                                              PlanResult | None]:
+    """Run the closed loop from ``state`` until ``until_s`` or until ``stop(state before, plan)`` is true.
 
     A plan is made whenever the time is a multiple of the planner period. With ``skip_inactive`` a
-    plan whose planner is inactive is not built: its outcome is known (the nominal candidate, memory
-    reset), so only the decision is applied. Returns the state reached and the plan that stopped the
-    loop (None if none did).
+    plan whose planner is inactive while the autopilot is already followed is not built: its outcome
+    is known (the nominal candidate, memory reset, nothing changes). ``override(time_s)``, when it
+    returns ``(course_offset_rad, speed_factor)``, replaces the planner at that plan time (a
+    counterfactual order, e.g. the same maneuver some seconds later); the memory then carries those
+    offsets. Returns the state reached and the plan that stopped the loop (None if none did).
     """
     steps_per_plan = round(params.period_s / dt_s)
     world, memory = state.world, state.memory
     offset, factor = state.course_offset_rad, state.speed_factor
     k = round(world.time_s / dt_s)
     while world.time_s <= until_s + 1e-9:
-        if k % steps_per_plan == 0 and skip_inactive and not is_active(observe(world), params):
-            memory, offset, factor = NOMINAL_MEMORY, 0.0, 1.0
+        forced = override(world.time_s) if override is not None and k % steps_per_plan == 0 else None
+        if forced is not None:
+            offset, factor = forced
+            memory = PlannerMemory(offset, factor, memory.situations)
+        elif (k % steps_per_plan == 0 and skip_inactive and offset == 0.0 and factor == 1.0
+              and not is_active(observe(world), params)):
+            memory = NOMINAL_MEMORY
         elif k % steps_per_plan == 0:
             before = LoopState(world, memory, offset, factor)
             result = plan(observe(world), memory, params)
@@ -106,7 +115,7 @@ def simulate(state: LoopState, params: SbmpcParams, dt_s: float, until_s: float,
                 on_plan(before, result)
             memory = result.memory_out
             offset, factor = result.chosen_course_offset_rad, result.chosen_speed_factor
-            if stop is not None and stop(result):
+            if stop is not None and stop(before, result):
                 return LoopState(world, memory, offset, factor), result
         if on_step is not None:
             on_step(world)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import subprocess
 import sys
 
@@ -15,6 +16,8 @@ from colav_explain.explain.api import ask_run, explain, explain_run
 from colav_explain.explain.foils import FoilSpec
 from colav_explain.explain.questions import interpret
 from colav_explain.pipeline import run_scenario
+from colav_explain.present.explanation_json import explanation_dict
+from colav_explain.present.explanation_text import explanation_text, foil_text, timing_text, unavailable_text
 from colav_explain.present.serialize import dumps, run_dict
 from colav_explain.scenario.library import load
 
@@ -26,75 +29,131 @@ def runs():
     return {sid: run_scenario(load(sid)) for sid in TRIALS}
 
 
+def _changes(run):
+    """Independent truth: plan times whose chosen orders differ from those in force (≥ 10°, any speed, return)."""
+    out = []
+    for state, p in zip(run.states, run.plans, strict=True):
+        course = abs(math.degrees(p.chosen_course_offset_rad - state.course_offset_rad))
+        if round(course, 6) >= 10.0 or p.chosen_speed_factor != state.speed_factor:
+            out.append(p.time_s)
+    return out
+
+
 @pytest.mark.parametrize("sid", TRIALS)
-@pytest.mark.parametrize("at", [0.0, 42.0, 97.5])
+@pytest.mark.parametrize("at", [0.0, 97.5, 161.0])
 def test_fork_gives_the_decision_point_of_running_on_and_leaves_the_run_alone(runs, sid, at):
     run = runs[sid]
     before = dumps(run_dict(run))
     point = look_ahead(run, at)
+    forked = look_ahead(run, at, fork=True)
     assert dumps(run_dict(run)) == before
-    start = run.plan_index_at(at)
-    later = [p for p in run.plans[start:] if p.chosen_index != p.nominal_index and p.time_s <= start * 5.0 + 120.0]
-    assert point.triggered == bool(later)
-    expected = later[0] if later else run.plans[start]
-    assert point.plan.time_s == expected.time_s
-    assert point.plan.chosen_index == expected.chosen_index
-    for name, values in expected.costs.items():
-        np.testing.assert_array_equal(point.plan.costs[name], values)
+    later = [t for t in _changes(run) if at <= t <= at + 120.0]
+    assert point.triggered == bool(later) == forked.triggered
+    assert point.time_s >= at or not point.triggered
+    if later:
+        assert point.plan.time_s == forked.plan.time_s == later[0]
+        assert point.plan.chosen_index == forked.plan.chosen_index
+        for name, values in point.plan.costs.items():
+            np.testing.assert_array_equal(forked.plan.costs[name], values)
+
+
+@pytest.mark.parametrize("sid", TRIALS)
+def test_every_change_is_announced_before_it_happens(runs, sid):
+    run = runs[sid]
+    changes = _changes(run)
+    assert len(changes) >= 2, "a maneuver and the return to the route"
+    for t in changes:
+        for ahead in (5.0, 1.0, 0.0):
+            e = explain_run(run, t - ahead)
+            first = min(c for c in changes if c >= t - ahead)
+            assert e.decision.time_s == first and e.triggered and e.lead_time_s == first - (t - ahead)
+            assert e.decision.kind in ("maneuver", "change", "return")
+    last = changes[-1]
+    assert explain_run(run, last).decision.kind == "return"
 
 
 def test_every_trial_has_a_decision_point_ahead_of_time(runs):
     for sid in TRIALS:
         e = explain_run(runs[sid], 0.0)
         assert e.triggered and e.lead_time_s > 30.0, sid
-        assert e.fact["course_offset_deg"] > 0, f"{sid}: expected a starboard maneuver"
-        assert [f["role"] for f in e.foils] == ["nominal", "alternative"]
-        assert e.text.startswith(f"In {round(e.lead_time_s)} s")
+        assert e.fact.turn_rad > 0, f"{sid}: expected a starboard maneuver"
+        assert [f.role for f in e.foils] == ["nominal", "alternative"]
+        assert explanation_text(e).startswith(f"In {round(e.lead_time_s)} s")
 
 
 def test_demand_driven_foils(runs):
     run = runs["trial-3-two-head-on"]
     e = explain_run(run, 0.0, {"kind": "larger-cpa", "target": "TS2"})
-    requested = next(f for f in e.foils if f["role"] == "requested")
-    fact_cpa = next(t["cpa_m"] for t in e.fact["measures"]["targets"] if t["id"] == "TS2")
-    foil_cpa = next(t["cpa_m"] for t in requested["measures"]["targets"] if t["id"] == "TS2")
-    assert foil_cpa > fact_cpa
+    requested = next(f for f in e.foils if f.role == "requested")
+    assert requested.candidate.passing("TS2").cpa_m > e.fact.passing("TS2").cpa_m
+    assert "TS2" in foil_text(e, requested).split(".")[0]          # the answer is about the target asked
     e = explain_run(run, 0.0, {"kind": "candidate", "course_offset_deg": -30, "speed_factor": 1.0})
-    requested = next(f for f in e.foils if f["role"] == "requested")
-    assert (requested["course_offset_deg"], requested["speed_factor"]) == (-30.0, 1.0)
-    assert not requested["feasible"] and requested["text"].startswith("Turning port 30° would")
+    requested = next(f for f in e.foils if f.role == "requested")
+    assert (round(math.degrees(requested.candidate.course_offset_rad)), requested.candidate.speed_factor) == (-30, 1.0)
+    assert not requested.contrast.feasibility.feasible
+    assert foil_text(e, requested).startswith("The requested maneuver would")
     for kind in ("earlier-cpa", "later-cpa", "pass-astern", "pass-ahead"):
+        if kind.startswith("pass-"):       # both targets are head-on: a one-line reason and a suggestion
+            with pytest.raises(RequestError, match="head-on.*why not keep further from TS1"):
+                explain_run(run, 0.0, {"kind": kind, "target": "TS1"})
+            continue
         e = explain_run(run, 0.0, {"kind": kind, "target": "TS1"})
-        assert any(f["role"] == "requested" for f in e.foils) or e.unavailable
+        requested = [f for f in e.foils if f.role == "requested"]
+        assert requested or e.unavailable
+        for f in requested:
+            assert f.candidate.index != e.fact.index and "TS1" in foil_text(e, f)
 
 
-def test_same_candidate_and_unavailable_characteristic_are_answers_not_errors(runs):
+def test_a_foil_is_never_the_fact_and_unavailable_foils_are_answers(runs):
     run = runs["trial-1-head-on"]
-    e = explain_run(run, 0.0, alternative="starboard-turn")
-    alt = next(f for f in e.foils if f["role"] == "alternative")
-    assert alt["same_as_fact"] or alt["total_cost"] >= e.fact["total_cost"]
-    quiet = explain_run(run, 0.0, limit_s=10.0)            # nothing triggers within 10 s: fact is the nominal
-    nominal = quiet.foils[0]
-    assert not quiet.triggered and nominal["same_as_fact"] and "nothing to contrast" in nominal["text"]
+    e = explain_run(run, 0.0, alternative="starboard-turn")      # the fact is itself a starboard turn
+    alt = next(f for f in e.foils if f.role == "alternative")
+    assert e.fact.turn_rad > 0 and alt.candidate.course_offset_rad > 0
+    assert alt.candidate.index != e.fact.index
+    assert alt.candidate.total_cost >= e.fact.total_cost
+    quiet = explain_run(run, 0.0, limit_s=10.0)            # nothing changes within 10 s: the fact is the nominal
+    assert not quiet.triggered and quiet.fact.nominal
+    assert [f.role for f in quiet.foils] == ["alternative"]
+    nominal = next(u for u in quiet.unavailable if u.role == "nominal")
+    assert "nominal itself" in unavailable_text(quiet, nominal)
     closer = explain_run(run, 0.0, limit_s=10.0, alternative="closer-to-route")  # nothing is closer than 0°
-    assert [u["characteristic"] for u in closer.unavailable] == ["closer-to-route"]
-    assert "no such alternative" in closer.unavailable[0]["text"] and "no such alternative" in closer.text
+    assert [u.spec.characteristic for u in closer.unavailable] == [None, "closer-to-route"]
+    assert "No candidate is closer to the route" in explanation_text(closer)
+    port = explain_run(run, 0.0, FoilSpec("candidate", course_offset_deg=45.0, speed_factor=1.0))
+    assert [u.role for u in port.unavailable] == ["requested"] and port.unavailable[0].fact_meets
 
 
 def test_explain_accepts_a_plan(runs):
     run = runs["trial-1-head-on"]
     p = look_ahead(run, 0.0).plan
     e = explain(p, {"kind": "characteristic", "characteristic": "port-turn"})
-    assert e.fact["candidate_index"] == p.chosen_index
-    assert e.foils[1]["characteristic"] == "port-turn"
-    json.dumps(e.to_dict(), allow_nan=False)
+    assert e.fact.index == p.chosen_index
+    assert e.foils[1].characteristic == "port-turn"
+    json.dumps(explanation_dict(e), allow_nan=False)
+
+
+def test_why_now_and_why_not_later_simulate_the_same_maneuver_shifted(runs):
+    run = runs["trial-1-head-on"]
+    e = ask_run(run, "why not 90 s later?")       # TS1 is then at its CPA of 30 m (92 s after the decision)
+    (later,) = e.timings
+    assert later.shift_s == 90.0 and later.order_time_s == e.decision.time_s + 90.0
+    on_time = {o.target_id: o.on_time_m for o in later.outcomes}
+    assert on_time["TS1"] == pytest.approx(float(np.min(np.hypot(run.targets_north_m[0] - run.own_north_m,
+                                                                  run.targets_east_m[0] - run.own_east_m))), abs=1e-6)
+    assert later.outcomes[0].shifted_m < 60.0 < on_time["TS1"]     # far too late: about the straight-line CPA
+    assert "90 s later" in explanation_text(e) and "TS1 at" in timing_text(e, later)
+    now = ask_run(run, "why now?")
+    assert [t.shift_s for t in now.timings] == [-10.0, 10.0]
+    with pytest.raises(RequestError, match="no change"):
+        ask_run(run, "why not later?", 300.0)
 
 
 @pytest.mark.parametrize(("question", "kind", "extra"), [
     ("Why not turn to port?", "characteristic", "port-turn"),
     ("why not go to starboard instead", "characteristic", "starboard-turn"),
     ("why not slow down?", "characteristic", "reduced-speed"),
-    ("why not just hold course?", "nominal", None),
+    ("why not just hold course?", "hold-course", None),
+    ("why not follow the route?", "nominal", None),
     ("why not a smaller turn?", "characteristic", "closer-to-route"),
     ("why not keep further from TS2?", "larger-cpa", "TS2"),
     ("why not pass astern of TS1?", "pass-astern", "TS1"),
@@ -102,17 +161,27 @@ def test_explain_accepts_a_plan(runs):
     ("why not pass TS1 earlier?", "earlier-cpa", "TS1"),
     ("why not starboard 30?", "candidate", (30.0, 1.0)),
     ("why not 15 degrees to port at half speed?", "candidate", (-15.0, 0.5)),
-    ("why not stop?", "candidate", (0.0, 0.0)),
+    ("why not stop?", "stop", None),
 ])
 def test_question_grammar(question, kind, extra):
-    spec, meaning = interpret(question, ("TS1", "TS2"))
-    assert spec.kind == kind and meaning
+    asked = interpret(question, ("TS1", "TS2"))
+    spec = asked.foil
+    assert spec is not None and spec.kind == kind and asked.meaning and not asked.shifts_s
     if kind == "characteristic":
         assert spec.characteristic == extra
     elif kind == "candidate":
         assert (spec.course_offset_deg, spec.speed_factor) == extra
-    elif kind != "nominal":
+    elif extra is not None:
         assert spec.target == extra
+
+
+@pytest.mark.parametrize(("question", "shifts"), [
+    ("why now?", (-10.0, 10.0)), ("Why not later?", (10.0,)), ("why not turn earlier?", (-10.0,)),
+    ("why not 20 s later?", (20.0,)), ("why not wait a minute?", (60.0,)),
+])
+def test_timing_questions(question, shifts):
+    asked = interpret(question, ("TS1",))
+    assert asked.foil is None and asked.shifts_s == shifts
 
 
 def test_unknown_questions_list_what_can_be_asked(runs):
@@ -160,9 +229,11 @@ def test_explain_cli_writes_the_documented_json(tmp_path):
     assert r.returncode == 0, r.stderr
     doc = json.loads(out.read_text())
     assert doc["decision_time_s"] > 0 and doc["fact"]["role"] == "fact"
+    for key in ("turn_deg", "course_deg", "heading_deg"):
+        assert isinstance(doc["decision"][key], float)
     for foil in doc["foils"]:
         for key in ("role", "characteristic", "course_offset_deg", "speed_factor", "costs", "total_cost", "measures",
-                    "explaining_cost", "msx", "text"):
+                    "explaining_cost", "msx", "text", "hazards", "reasons"):
             assert key in foil
         assert foil["text"] in r.stdout
     r = cli("explain", "trial-2-crossing", "--json", "-")

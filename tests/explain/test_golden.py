@@ -15,6 +15,7 @@ import pytest
 
 from colav_explain.explain.api import explain_run
 from colav_explain.pipeline import run_scenario
+from colav_explain.present.explanation_json import explanation_dict
 from colav_explain.scenario.library import load
 
 GOLDEN = Path(__file__).resolve().parents[1] / "golden"
@@ -40,11 +41,11 @@ def assert_same(actual: object, expected: object, path: str = "$") -> None:
 
 @pytest.mark.parametrize("sid", TRIALS)
 def test_trial_explanations_match_the_reviewed_golden_files(sid):
-    e = explain_run(run_scenario(load(sid)), at_time_s=0.0)
-    doc = json.loads(json.dumps(e.to_dict()))
+    doc = json.loads(json.dumps(explanation_dict(explain_run(run_scenario(load(sid)), at_time_s=0.0))))
+    text = doc["text"]
     json_path, text_path = GOLDEN / f"{sid}.json", GOLDEN / f"{sid}.txt"
     if UPDATE:
         json_path.write_text(json.dumps(doc, indent=1) + "\n", encoding="utf-8")
-        text_path.write_text(e.text + "\n", encoding="utf-8")
-    assert e.text + "\n" == text_path.read_text(encoding="utf-8")
+        text_path.write_text(text + "\n", encoding="utf-8")
+    assert text + "\n" == text_path.read_text(encoding="utf-8")
     assert_same(doc, json.loads(json_path.read_text(encoding="utf-8")))

@@ -9,12 +9,13 @@ import numpy as np
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from colav_explain.explain import vocabulary as voc
 from colav_explain.explain.api import explain_plan
 from colav_explain.explain.characteristics import CHARACTERISTICS, CONSTRAINTS
 from colav_explain.explain.contrast import contrast, minimal_sufficient
 from colav_explain.explain.foils import NOMINAL, FoilSpec
 from colav_explain.planner.cost import COST_NAMES
+from colav_explain.present import words as voc
+from colav_explain.present.explanation_json import explanation_dict
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.sbmpc import PlannerMemory, plan
 from colav_explain.sim.guidance import RouteGeometry
@@ -53,15 +54,13 @@ def test_paper_definitions_hold_for_every_characteristic(targets, params, memory
     fact = p.chosen_index
     assert p.total_cost[fact] == p.total_cost.min()
     foils = [("nominal", NOMINAL)] + [("alternative", FoilSpec("characteristic", c)) for c in CHARACTERISTICS]
-    e = explain_plan(p, foils)
-    for foil in e.foils:
-        assert foil["total_cost"] >= e.fact["total_cost"]
+    e = explanation_dict(explain_plan(p, foils))
+    for foil in e["foils"]:
+        assert foil["total_cost"] >= e["fact"]["total_cost"]
+        assert foil["candidate_index"] != e["fact"]["candidate_index"]
         assert math.isclose(sum(foil["costs"][n] for n in COST_NAMES), foil["total_cost"], rel_tol=0, abs_tol=1e-9)
-        diffs = {n: e.fact["costs"][n] - foil["costs"][n] for n in COST_NAMES}
+        diffs = {n: e["fact"]["costs"][n] - foil["costs"][n] for n in COST_NAMES}
         f_exp = {n for n, d in diffs.items() if d < 0}
-        if foil["same_as_fact"]:
-            assert foil["explaining_cost"] is None
-            continue
         assert set(foil["f_exp"]) == f_exp
         if f_exp:
             assert foil["explaining_cost"] in f_exp
@@ -71,9 +70,15 @@ def test_paper_definitions_hold_for_every_characteristic(targets, params, memory
         if foil["role"] == "alternative":
             mask = CONSTRAINTS[foil["characteristic"]](p.course_offsets_rad, p.speed_factors, fact)
             assert mask[foil["candidate_index"]]
-            assert foil["total_cost"] == p.total_cost[mask].min()
-    for missing in e.unavailable:
-        assert not CONSTRAINTS[missing["characteristic"]](p.course_offsets_rad, p.speed_factors, fact).any()
+            others = mask.copy()
+            others[fact] = False
+            assert foil["total_cost"] == p.total_cost[others].min()
+    for missing in e["unavailable"]:
+        if missing["role"] == "nominal":
+            assert p.chosen_index == p.nominal_index
+            continue
+        mask = CONSTRAINTS[missing["characteristic"]](p.course_offsets_rad, p.speed_factors, fact)
+        assert mask.sum() == missing["fact_meets"] and bool(mask[fact]) == missing["fact_meets"]
 
 
 @SETTINGS
@@ -115,8 +120,8 @@ def test_msx_worked_example():
 @given(st.lists(target, min_size=1, max_size=2), params_st)
 def test_text_states_the_measure_the_json_states(targets, params):
     p = plan(observation(targets), PlannerMemory(), params)
-    e = explain_plan(p, [("nominal", NOMINAL), ("alternative", FoilSpec("characteristic", "port-turn"))])
-    for foil in e.foils:
+    e = explanation_dict(explain_plan(p, [("nominal", NOMINAL), ("alternative", FoilSpec("characteristic", "port-turn"))]))
+    for foil in e["foils"]:
         name = foil["explaining_cost"]
         if name is None or not foil["explaining_cost_significant"]:
             continue
@@ -125,8 +130,9 @@ def test_text_states_the_measure_the_json_states(targets, params):
             assert voc.distance(m["fact_m"]) in foil["text"] and voc.distance(m["foil_m"]) in foil["text"]
             assert m["target"] in foil["text"]
         elif name == "colregs":
-            assert f"Rule {m['rule']}" in foil["text"]
+            assert f"Rule {m['foil_clause']}" in foil["text"]
         elif name == "course_deviation":
-            assert voc.angle(m["fact_deg"]) in foil["text"] and voc.angle(m["foil_deg"]) in foil["text"]
+            assert voc.angle(math.radians(m["fact_deg"])) in foil["text"]
+            assert voc.angle(math.radians(m["foil_deg"])) in foil["text"]
         elif name == "speed_deviation":
             assert voc.speed(m["ref_mps"] + m["fact_mps"]) in foil["text"]

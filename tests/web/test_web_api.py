@@ -12,6 +12,7 @@ import pytest
 from fastapi import FastAPI
 
 from colav_explain.explain.api import ask_run, explain_run
+from colav_explain.present.explanation_json import explanation_dict
 from colav_explain.present.web import server
 from colav_explain.present.web.server import create_app
 
@@ -188,7 +189,7 @@ def test_explain_default_is_the_engine_answer(app: FastAPI, client: TestClient) 
     for at in (0.0, 45.0, 200.0):
         r = client.post("/api/explain", json={"scenario_id": TRIAL_1, "at_time_s": at})
         assert r.status_code == 200
-        assert r.json() == plain(explain_run(run_of(app), at).to_dict())
+        assert r.json() == plain(explanation_dict(explain_run(run_of(app), at)))
 
 
 @pytest.mark.parametrize("foil", [
@@ -202,7 +203,7 @@ def test_explain_default_is_the_engine_answer(app: FastAPI, client: TestClient) 
 def test_explain_with_a_foil(app: FastAPI, client: TestClient, foil: dict[str, Any]) -> None:
     r = client.post("/api/explain", json={"scenario_id": TRIAL_1, "at_time_s": 0, "foil": foil})
     assert r.status_code == 200
-    assert r.json() == plain(explain_run(run_of(app), 0.0, foil).to_dict())
+    assert r.json() == plain(explanation_dict(explain_run(run_of(app), 0.0, foil)))
 
 
 def test_explain_with_an_alternative_and_a_requested_foil(app: FastAPI, client: TestClient) -> None:
@@ -210,7 +211,7 @@ def test_explain_with_an_alternative_and_a_requested_foil(app: FastAPI, client: 
     r = client.post("/api/explain", json={"scenario_id": TRIAL_1, "foil": foil, "alternative": "reduced-speed"})
     roles = {f["role"]: f for f in r.json()["foils"]}
     assert roles["alternative"]["characteristic"] == "reduced-speed" and "requested" in roles
-    assert r.json() == plain(explain_run(run_of(app), 0.0, foil, alternative="reduced-speed").to_dict())
+    assert r.json() == plain(explanation_dict(explain_run(run_of(app), 0.0, foil, alternative="reduced-speed")))
 
 
 @pytest.mark.parametrize(("body", "status", "key"), [
@@ -241,7 +242,7 @@ def test_ask_maps_a_question_to_a_foil(app: FastAPI, client: TestClient) -> None
     q = "why not turn to port?"
     r = client.post("/api/ask", json={"scenario_id": TRIAL_1, "at_time_s": 0, "question": q})
     assert r.status_code == 200 and r.json()["question"] == q and r.json()["interpreted_as"]
-    assert r.json() == plain(ask_run(run_of(app), q, 0.0).to_dict())
+    assert r.json() == plain(explanation_dict(ask_run(run_of(app), q, 0.0)))
 
 
 @pytest.mark.parametrize(("question", "status"), [("colourless green ideas sleep furiously", 422), ("", 422),

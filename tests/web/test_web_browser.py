@@ -13,6 +13,7 @@ import pytest
 from webtools import LiveServer, seek_and_wait, wait_until, xai
 
 from colav_explain.explain.api import ask_run, explain_run
+from colav_explain.present.explanation_json import explanation_dict
 from colav_explain.present.web.palettes import palettes
 
 pytestmark = pytest.mark.browser
@@ -31,7 +32,7 @@ def text(page: Any, name: str) -> str:
 
 
 def foil_text(explanation: Any, role: str) -> str:
-    return next(f["text"] for f in explanation.to_dict()["foils"] if f["role"] == role)
+    return next(f["text"] for f in explanation_dict(explanation)["foils"] if f["role"] == role)
 
 
 def set_range(page: Any, name: str, value: float) -> None:
@@ -126,7 +127,7 @@ def test_decision_point_action_table_and_explanations_match_the_engine(open_page
     expected = explain_run(run, dp - 45)
     assert s["explanation"]["decision_time_s"] == expected.decision_time_s == dp
     assert text(page, "decision-countdown") == f"Decision point t = {dp:g} s · in 45 s"
-    fact = expected.to_dict()["fact"]
+    fact = explanation_dict(expected)["fact"]
     row = text(page, "action-fact")
     assert fact["maneuver"] in row and f"{fact['course_deg']:03.0f}°" in row
     for role in ("nominal", "alternative"):
@@ -409,7 +410,7 @@ def test_selected_target_marks_and_detail_panel(open_page: Any, live: LiveServer
     assert text(page, "target-detail-cpa") == f"{round(situation['cpa_m'])} m"
     assert text(page, "target-detail-range") == f"{round(situation['range_m'])} m"
     assert situation["situation"] in text(page, "target-detail-situation")
-    expected = explain_run(run_of(live), dp - 45).to_dict()
+    expected = explanation_dict(explain_run(run_of(live), dp - 45))
     fact_cpa = next(m for m in expected["fact"]["measures"]["targets"] if m["id"] == target)["cpa_m"]
     assert text(page, "target-detail-cpa-fact").startswith(f"{round(fact_cpa)} m")
     alternative = next(f for f in expected["foils"] if f["role"] == "alternative")

@@ -12,6 +12,7 @@ import pytest
 from webtools import LiveServer
 
 from colav_explain.explain.api import explain_run
+from colav_explain.present.explanation_json import explanation_dict
 from colav_explain.present.web import server
 
 TRIAL_1 = "trial-1-head-on"
@@ -30,7 +31,7 @@ def test_concurrent_burst_of_explanations_all_correct(live: LiveServer) -> None:
     run = live.app.state.runs.get(TRIAL_1).run
     bodies = [{"scenario_id": TRIAL_1, "at_time_s": 5.0 * (i % 30), "foil": FOILS[i % len(FOILS)]}
               for i in range(40)]
-    expected = {i: _summary(explain_run(run, b["at_time_s"], b["foil"]).to_dict()) for i, b in enumerate(bodies)}
+    expected = {i: _summary(explanation_dict(explain_run(run, b["at_time_s"], b["foil"]))) for i, b in enumerate(bodies)}
 
     def ask(i: int) -> tuple[int, int, dict[str, Any]]:
         with httpx.Client(base_url=live.url, timeout=30.0) as c:

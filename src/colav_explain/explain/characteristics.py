@@ -24,7 +24,3 @@ CONSTRAINTS: dict[str, Constraint] = {
 
 CHARACTERISTICS: tuple[str, ...] = tuple(CONSTRAINTS)
 """The valid characteristic ids, in the paper's order."""
-
-LABELS = {"reduced-speed": "reduced speed", "port-turn": "port turn", "starboard-turn": "starboard turn",
-          "closer-to-route": "closer to the route", "farther-from-route": "farther from the route"}
-"""How each characteristic is named in text."""

@@ -9,16 +9,17 @@ smallest element.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from colav_explain.explain.significance import DEFAULT_THRESHOLDS, Thresholds
+from colav_explain.explain.views import Candidate, RuleBreak, TargetPass, candidate, violation_clause
 from colav_explain.planner import cost as costs
 from colav_explain.planner import encounter as enc
 from colav_explain.planner.sbmpc import PlanResult
-from colav_explain.units import deg
 
 
 @dataclass(frozen=True, slots=True)
@@ -31,7 +32,7 @@ class TermContrast:
     significant: bool
     """Whether the measure differs by at least its threshold (and the cost differs at all)."""
     measure: dict[str, Any]
-    """The semantic measure (JSON-ready): ``kind``, the fact's and the foil's values, the target if any."""
+    """The semantic measure in SI units: ``kind``, the fact's and the foil's values, the target if any."""
 
     @property
     def difference(self) -> float:
@@ -43,17 +44,34 @@ class TermContrast:
 class Feasibility:
     """Whether the foil would be acceptable at all, said before any cost comparison."""
 
-    collisions: tuple[tuple[str, float], ...]
-    """(target id, predicted CPA m) for targets the foil would hit (hull circles overlap)."""
-    unsafe: tuple[tuple[str, float, float], ...]
-    """(target id, predicted CPA m, d_safe,i m) for targets the foil passes inside the safety distance."""
-    violations: tuple[tuple[str, int, str, str], ...]
-    """(target id, rule, situation, violation) for each COLREG rule the foil breaks."""
+    hazards: tuple[TargetPass, ...]
+    """Every target (assessed or not) the foil is predicted to pass inside its safety distance."""
+    violations: tuple[RuleBreak, ...]
+    """Each COLREG duty the foil breaks or strains."""
+
+    @property
+    def collisions(self) -> tuple[TargetPass, ...]:
+        """The hazards with hull contact."""
+        return tuple(h for h in self.hazards if h.collision)
+
+    @property
+    def unsafe(self) -> tuple[TargetPass, ...]:
+        """The hazards inside the safety distance without contact."""
+        return tuple(h for h in self.hazards if not h.collision)
 
     @property
     def feasible(self) -> bool:
         """True when the foil neither collides nor breaks a rule."""
         return not self.collisions and not self.violations
+
+
+@dataclass(frozen=True, slots=True)
+class CpaTradeOff:
+    """A target the foil passes significantly wider than the fact (a cost of the fact the terms may not show)."""
+
+    target_id: str
+    fact_cpa_m: float
+    foil_cpa_m: float
 
 
 @dataclass(frozen=True, slots=True)
@@ -72,6 +90,18 @@ class Contrast:
     foil_advantage: float
     """d: the sum of the foil's advantages."""
     feasibility: Feasibility
+    reasons: tuple[str, ...]
+    """The fact's advantages in the order they are given: f_exp first, then the other significant terms of
+    F_exp, largest improvement first."""
+    trade_offs: tuple[str, ...]
+    """The significant terms on which the foil is better (the fact's costs), largest first."""
+    cpa_trade_offs: tuple[CpaTradeOff, ...]
+    """Targets the foil passes significantly wider, where the fact passes within ``d_close``."""
+
+    @property
+    def practically_equal(self) -> bool:
+        """Every difference is below its significance threshold."""
+        return not any(t.significant for t in self.terms) and not self.cpa_trade_offs
 
     @property
     def same(self) -> bool:
@@ -104,20 +134,25 @@ def _measure(plan: PlanResult, name: str, k: int, j: int) -> dict[str, Any]:
             return {"kind": name, "target": None}
         i = _target_with_largest((codes[j] != 0).astype(float) - (codes[k] != 0) + 2.0 * (codes[j] != codes[k]), plan)
         sit = int(plan.encounter.situation[i])
-        return {"kind": name, "target": ids[i], "rule": enc.RULES[sit] or None, "situation": enc.SITUATIONS[sit],
-                "fact": labels[int(codes[k, i])] if codes[k, i] else None,
-                "foil": labels[int(codes[j, i])] if codes[j, i] else None}
+        out: dict[str, Any] = {"kind": name, "target": ids[i], "rule": enc.RULES[sit] or None,
+                               "situation": enc.SITUATIONS[sit],
+                               "fact": labels[int(codes[k, i])] if codes[k, i] else None,
+                               "foil": labels[int(codes[j, i])] if codes[j, i] else None}
+        if name == "colregs":
+            out["fact_clause"] = violation_clause(sit, int(codes[k, i])) if codes[k, i] else None
+            out["foil_clause"] = violation_clause(sit, int(codes[j, i])) if codes[j, i] else None
+        return out
     chi, u, ref = plan.course_offsets_rad, plan.speed_factors, plan.speed_ref_mps
     last = plan.memory_in
     if name == "speed_deviation":
         return {"kind": "speed_offset", "ref_mps": ref, "fact_mps": (u[k] - 1.0) * ref, "foil_mps": (u[j] - 1.0) * ref}
     if name == "course_deviation":
-        return {"kind": "course_offset", "fact_deg": deg(chi[k]), "foil_deg": deg(chi[j])}
+        return {"kind": "course_offset", "fact_rad": float(chi[k]), "foil_rad": float(chi[j])}
     if name == "speed_change":
         return {"kind": "speed_change", "ref_mps": ref, "fact_mps": (u[k] - last.speed_factor) * ref,
                 "foil_mps": (u[j] - last.speed_factor) * ref}
-    return {"kind": "course_change", "fact_deg": deg(chi[k] - last.course_offset_rad),
-            "foil_deg": deg(chi[j] - last.course_offset_rad)}
+    return {"kind": "course_change", "fact_rad": float(chi[k] - last.course_offset_rad),
+            "foil_rad": float(chi[j] - last.course_offset_rad)}
 
 
 def _significant(name: str, measure: dict[str, Any], cost_gap: float, th: Thresholds) -> bool:
@@ -129,7 +164,7 @@ def _significant(name: str, measure: dict[str, Any], cost_gap: float, th: Thresh
         return True
     if name in ("speed_deviation", "speed_change"):
         return abs(abs(measure["fact_mps"]) - abs(measure["foil_mps"])) >= th.speed_mps
-    return abs(abs(measure["fact_deg"]) - abs(measure["foil_deg"])) >= th.course_deg
+    return abs(abs(measure["fact_rad"]) - abs(measure["foil_rad"])) >= math.radians(th.course_deg)
 
 
 def minimal_sufficient(advantages: dict[str, float]) -> tuple[tuple[str, ...], tuple[str, ...], float]:
@@ -159,27 +194,18 @@ def minimal_sufficient(advantages: dict[str, float]) -> tuple[tuple[str, ...], t
     return tuple(n for _, n in plus), tuple(minus), d
 
 
-def _feasibility(plan: PlanResult, j: int) -> Feasibility:
-    m, ids = plan.measures, plan.observation.targets.ids
-    own_len = plan.observation.own.model.length_m
-    lengths = plan.observation.targets.length_m
-    collisions, unsafe, violations = [], [], []
-    for i, tid in enumerate(ids):
-        if not plan.assessed[i]:
-            continue
-        cpa = float(m.cpa_m[j, i])
-        if cpa < 0.5 * (own_len + lengths[i]):
-            collisions.append((tid, cpa))
-        elif cpa < plan.safe_distance_m[i]:
-            unsafe.append((tid, cpa, float(plan.safe_distance_m[i])))
-        if m.violation[j, i]:
-            sit = int(plan.encounter.situation[i])
-            violations.append((tid, enc.RULES[sit], enc.SITUATIONS[sit], costs.VIOLATIONS[int(m.violation[j, i])]))
-    return Feasibility(tuple(collisions), tuple(unsafe), tuple(violations))
+def _cpa_trade_offs(plan: PlanResult, fact: Candidate, foil: Candidate, th: Thresholds) -> tuple[CpaTradeOff, ...]:
+    out = [CpaTradeOff(a.target_id, a.cpa_m, b.cpa_m) for a, b in zip(fact.passes, foil.passes, strict=True)
+           if a.cpa_m < plan.params.d_close_m and b.cpa_m > a.cpa_m and th.cpa_significant(a.cpa_m, b.cpa_m)]
+    return tuple(sorted(out, key=lambda t: t.fact_cpa_m - t.foil_cpa_m))
 
 
 def contrast(plan: PlanResult, fact: int, foil: int, thresholds: Thresholds = DEFAULT_THRESHOLDS) -> Contrast:
-    """Compare candidate ``fact`` with candidate ``foil`` of ``plan`` (reads only the PlanResult)."""
+    """Compare candidate ``fact`` with candidate ``foil`` of ``plan`` (reads only the PlanResult).
+
+    The reasons start with the paper's f_exp whether or not its measure is significant (it is what the
+    planner's choice rests on); the further reasons and the trade-offs are only significant differences.
+    """
     terms = []
     for name in costs.COST_NAMES:
         a, b = float(plan.costs[name][fact]), float(plan.costs[name][foil])
@@ -192,4 +218,20 @@ def contrast(plan: PlanResult, fact: int, foil: int, thresholds: Thresholds = DE
     explaining = min(f_exp, key=lambda n: next(t.difference for t in terms if t.name == n)) if f_exp else None
     plus, minus, d = minimal_sufficient({t.name: t.foil_cost - t.fact_cost for t in terms}) if fact != foil \
         else ((), (), 0.0)
-    return Contrast(fact, foil, tuple(terms), f_exp, explaining, plus, minus, d, _feasibility(plan, foil))
+    by_name = {t.name: t for t in terms}
+    better = sorted((t for t in terms if t.name in f_exp and t.significant and t.name != explaining),
+                    key=lambda t: t.difference)
+    reasons = ((explaining,) if explaining else ()) + tuple(t.name for t in better)
+    # a lower collision cost of the foil is a cost of the fact only where the fact passes closer (the
+    # hazard also weighs time: a wider pass sooner can cost more, and a wider pass is never a cost)
+    worse = tuple(t.name for t in sorted((t for t in terms if t.difference > 0 and t.significant
+                                          and not (t.name == "collision" and t.measure["fact_m"] >= t.measure["foil_m"])),
+                                         key=lambda t: -t.difference))
+    fact_view, foil_view = candidate(plan, fact), candidate(plan, foil)
+    cpa_trades = _cpa_trade_offs(plan, fact_view, foil_view, thresholds) if fact != foil else ()
+    if "collision" in worse:
+        named = by_name["collision"].measure.get("target")
+        cpa_trades = tuple(t for t in cpa_trades if t.target_id != named)
+    feasibility = Feasibility(foil_view.hazards, foil_view.breaks)
+    return Contrast(fact, foil, tuple(terms), f_exp, explaining, plus, minus, d, feasibility, reasons, worse,
+                    cpa_trades)

@@ -18,13 +18,14 @@ from numpy.typing import NDArray
 from colav_explain.errors import Problem, RequestError
 from colav_explain.explain.characteristics import CHARACTERISTICS, CONSTRAINTS
 from colav_explain.explain.significance import DEFAULT_THRESHOLDS, Thresholds
+from colav_explain.explain.views import HOLD_COURSE_RAD
 from colav_explain.planner import encounter as enc
 from colav_explain.planner.sbmpc import PlanResult
-from colav_explain.units import deg, rad
+from colav_explain.units import deg, rad, wrap_to_pi
 
 TARGET_KINDS = ("larger-cpa", "earlier-cpa", "later-cpa", "pass-astern", "pass-ahead")
 """Demand-driven foil kinds that constrain a measure with respect to a named target."""
-FOIL_KINDS = ("nominal", "characteristic", "candidate", *TARGET_KINDS)
+FOIL_KINDS = ("nominal", "characteristic", "candidate", "hold-course", "stop", *TARGET_KINDS)
 """Every foil kind accepted by :func:`parse_foil`."""
 
 
@@ -67,7 +68,7 @@ def parse_foil(data: dict[str, Any] | None, source: str = "<request>") -> FoilSp
         raise RequestError(Problem(source, "foil.kind", f"unknown foil kind {data.get('kind')!r}; expected one of "
                                                         + ", ".join(FOIL_KINDS)))
     kind = str(data["kind"])
-    allowed = {"kind"} | {"nominal": set(), "characteristic": {"characteristic"},
+    allowed = {"kind"} | {"nominal": set(), "hold-course": set(), "stop": set(), "characteristic": {"characteristic"},
                           "candidate": {"course_offset_deg", "speed_factor"}}.get(kind, {"target"})
     extra = set(data) - allowed
     if extra:
@@ -87,7 +88,7 @@ def parse_foil(data: dict[str, Any] | None, source: str = "<request>") -> FoilSp
         if not isinstance(target, str) or not target:
             raise RequestError(Problem(source, "foil.target", "expected a target id"))
         return FoilSpec(kind, target=target)
-    return NOMINAL
+    return NOMINAL if kind == "nominal" else FoilSpec(kind)
 
 
 def characteristic_spec(name: object, source: str = "<request>") -> FoilSpec:
@@ -117,6 +118,8 @@ class FoilChoice:
 
     spec: FoilSpec
     index: int | None
+    fact_meets: bool = False
+    """Whether the fact itself meets the constraint (the foil is then the cheapest *other* candidate)."""
 
 
 def _cheapest(plan: PlanResult, mask: NDArray[np.bool_]) -> int | None:
@@ -138,13 +141,31 @@ def _target_index(plan: PlanResult, target: str) -> int:
     return ids.index(target)
 
 
+def _other(spec: FoilSpec, plan: PlanResult, mask: NDArray[np.bool_], fact: int) -> FoilChoice:
+    """The cheapest candidate meeting ``mask`` other than the fact (a foil is never the fact)."""
+    others = mask.copy()
+    others[fact] = False
+    return FoilChoice(spec, _cheapest(plan, others), bool(mask[fact]))
+
+
+def holds_course_mask(plan: PlanResult) -> NDArray[np.bool_]:
+    """Candidates at full speed whose commanded course is within 5° of the heading."""
+    turn = wrap_to_pi(plan.course_ref_rad + plan.course_offsets_rad - plan.observation.own.course_rad)
+    return (np.abs(turn) < HOLD_COURSE_RAD) & (plan.speed_factors == 1.0)
+
+
 def select(plan: PlanResult, spec: FoilSpec, fact: int, thresholds: Thresholds = DEFAULT_THRESHOLDS) -> FoilChoice:
-    """The candidate of ``plan`` that ``spec`` designates, relative to the fact."""
+    """The candidate of ``plan`` that ``spec`` designates, relative to the fact; never the fact itself."""
     chi, u = plan.course_offsets_rad, plan.speed_factors
     if spec.kind == "nominal":
-        return FoilChoice(spec, plan.nominal_index)
+        nominal = plan.nominal_index
+        return FoilChoice(spec, None if nominal == fact else nominal, nominal == fact)
     if spec.kind == "characteristic":
-        return FoilChoice(spec, _cheapest(plan, CONSTRAINTS[str(spec.characteristic)](chi, u, fact)))
+        return _other(spec, plan, CONSTRAINTS[str(spec.characteristic)](chi, u, fact), fact)
+    if spec.kind == "hold-course":
+        return _other(spec, plan, holds_course_mask(plan), fact)
+    if spec.kind == "stop":
+        return _other(spec, plan, u == 0.0, fact)
     if spec.kind == "candidate":
         index = plan.candidate_index(rad(spec.course_offset_deg or 0.0), float(spec.speed_factor or 0.0))
         if index is None:
@@ -153,9 +174,13 @@ def select(plan: PlanResult, spec: FoilSpec, fact: int, thresholds: Thresholds =
             raise RequestError(Problem("<request>", "foil", f"no candidate {spec.course_offset_deg:g}°, speed factor "
                                                             f"{spec.speed_factor:g}; the grid has course offsets "
                                                             f"[{offsets}] deg and speed factors [{factors}]"))
-        return FoilChoice(spec, index)
+        return FoilChoice(spec, None if index == fact else index, index == fact)
     i = _target_index(plan, str(spec.target))
     m = plan.measures
+    if spec.kind in ("pass-astern", "pass-ahead") and int(plan.encounter.situation[i]) == enc.HEAD_ON:
+        raise RequestError(Problem("<request>", "foil.kind", f"{spec.target} is head-on: the ships pass side by side, "
+                                                            f"neither ahead nor astern; ask instead \"why not keep "
+                                                            f"further from {spec.target}?\""))
     if spec.kind == "larger-cpa":
         mask = m.cpa_m[:, i] >= m.cpa_m[fact, i] + max(thresholds.cpa_m, thresholds.cpa_relative * m.cpa_m[fact, i])
     elif spec.kind == "earlier-cpa":
@@ -166,7 +191,7 @@ def select(plan: PlanResult, spec: FoilSpec, fact: int, thresholds: Thresholds =
         mask = ~m.crosses_ahead[:, i]
     else:
         mask = m.crosses_ahead[:, i].copy()
-    return FoilChoice(spec, _cheapest(plan, mask))
+    return _other(spec, plan, mask, fact)
 
 
 _SUGGESTED = {

@@ -2,22 +2,36 @@
 
 Examples: "why not turn to port?", "why not slow down?", "why not stop?", "why not hold course?",
 "why not keep further from TS2?", "why not pass astern of TS1?", "why not starboard 30?",
-"why not a smaller turn?", "why not pass TS1 earlier?". Unknown questions raise a RequestError that
-lists what can be asked.
+"why not a smaller turn?", "why not pass TS1 earlier?", "why now?", "why not 20 s later?". Unknown
+questions raise a RequestError that lists what can be asked.
 """
 
 from __future__ import annotations
 
 import re
+from dataclasses import dataclass
 
 from colav_explain.errors import Problem, RequestError
 from colav_explain.explain.foils import NOMINAL, FoilSpec
+from colav_explain.explain.timing import DEFAULT_SHIFT_S
+
+
+@dataclass(frozen=True, slots=True)
+class Asked:
+    """What a question asks for: a foil, or the same maneuver shifted in time (or both)."""
+
+    foil: FoilSpec | None
+    meaning: str
+    """How the question was understood, in words."""
+    shifts_s: tuple[float, ...] = ()
+    """The time shifts to simulate (positive: later)."""
 
 EXAMPLES = (
     "why not turn to port?", "why not turn to starboard?", "why not slow down?", "why not hold course?",
     "why not a smaller turn?", "why not a bigger turn?", "why not keep further from TS1?",
     "why not pass astern of TS1?", "why not pass ahead of TS1?", "why not pass TS1 earlier?",
     "why not pass TS1 later?", "why not starboard 30?", "why not port 15 at half speed?", "why not stop?",
+    "why not follow the route?", "why now?", "why not earlier?", "why not 20 s later?",
 )
 """Questions the grammar understands (with any target id in place of TS1)."""
 
@@ -39,9 +53,12 @@ _CHARACTERISTIC_RULES: tuple[tuple[str, str, str], ...] = (
     (r"\b(starboard|right)\b", "starboard-turn", "a turn to starboard"),
     (r"\b(slow|slower|reduce speed|reduced speed|speed reduction|slacken|ease)\b", "reduced-speed", "reduced speed"),
 )
-_NOMINAL = r"\b(hold|keep|maintain|stay on|stand on|continue|follow)\b.*" \
-           r"\b(course|route|track|heading|going|autopilot)\b" \
-           r"|\b(do nothing|not (maneuver|manoeuvre)|no (maneuver|manoeuvre)|straight on)\b"
+_HOLD = r"\b(hold|keep|maintain|stand on|continue on)\b.*\b(course|heading)\b|\bstraight on\b"
+_NOMINAL = r"\b(stay on|follow|keep to|back to|return to|resume)\b.*\b(route|track|autopilot|path)\b" \
+           r"|\b(do nothing|not (maneuver|manoeuvre)|no (maneuver|manoeuvre))\b"
+_NOW = r"\bwhy (now|at this (time|moment)|this early|so early|so soon|so late)\b"
+_SHIFT = re.compile(r"\b(earlier|sooner|later|wait)\b")
+_SECONDS = re.compile(r"\b(\d{1,3})\s*(s|sec|secs|seconds?)\b|\b(a|one|\d)\s*(min|minutes?)\b")
 _SPECIFIC = re.compile(r"\b(port|starboard|left|right)\s*(\d{1,2})\b|\b(\d{1,2})\s*(°|deg|degrees?)?\s*(to\s*)?"
                        r"(port|starboard|left|right)\b")
 
@@ -54,8 +71,29 @@ def _speed_factor(q: str) -> float | None:
     return None
 
 
-def interpret(question: str, target_ids: tuple[str, ...]) -> tuple[FoilSpec, str]:
-    """The foil a question asks about and a short statement of how it was understood."""
+def _shift_s(q: str) -> float:
+    found = _SECONDS.search(q)
+    if not found:
+        return DEFAULT_SHIFT_S
+    if found.group(1):
+        return float(found.group(1))
+    return 60.0 * (1.0 if found.group(3) in ("a", "one") else float(found.group(3)))
+
+
+def _timing(q: str) -> Asked | None:
+    if re.search(_NOW, q):
+        return Asked(None, f"why the maneuver now: the same maneuver {_shift_s(q):g} s earlier and later",
+                     (-_shift_s(q), _shift_s(q)))
+    shift = _SHIFT.search(q)
+    if shift is None:
+        return None
+    later = shift.group(1) in ("later", "wait")
+    return Asked(None, f"the same maneuver {_shift_s(q):g} s {'later' if later else 'earlier'}",
+                 (_shift_s(q) if later else -_shift_s(q),))
+
+
+def interpret(question: str, target_ids: tuple[str, ...]) -> Asked:
+    """What a question asks about, and a short statement of how it was understood."""
     q = " ".join(question.lower().replace("?", " ").replace("’", "'").split())
     if not q:
         raise RequestError(Problem("<question>", "", "expected a question, e.g. \"why not turn to port?\""))
@@ -63,7 +101,10 @@ def interpret(question: str, target_ids: tuple[str, ...]) -> tuple[FoilSpec, str
         t = re.escape(tid.lower())
         for pattern, kind, meaning in _RULES:
             if re.search(pattern.replace("{t}", t), q):
-                return FoilSpec(kind, target=tid), meaning.replace("{t}", tid)
+                return Asked(FoilSpec(kind, target=tid), meaning.replace("{t}", tid))
+    timing = _timing(q)
+    if timing is not None:
+        return timing
     specific = _SPECIFIC.search(q)
     factor = _speed_factor(q)
     if specific:
@@ -71,15 +112,17 @@ def interpret(question: str, target_ids: tuple[str, ...]) -> tuple[FoilSpec, str
         value = int(specific.group(2) or specific.group(3))
         sign = 1 if side in ("starboard", "right") else -1
         speed = 1.0 if factor is None else factor
-        return (FoilSpec("candidate", course_offset_deg=float(sign * value), speed_factor=speed),
-                f"{side} {value}° at speed factor {speed:g}")
+        return Asked(FoilSpec("candidate", course_offset_deg=float(sign * value), speed_factor=speed),
+                     f"course offset {side} {value}° from the route at speed factor {speed:g}")
     if factor == 0.0:
-        return FoilSpec("candidate", course_offset_deg=0.0, speed_factor=0.0), "stop (hold course, speed factor 0)"
+        return Asked(FoilSpec("stop"), "stop (the cheapest candidate that stops)")
     if re.search(_NOMINAL, q):
-        return NOMINAL, "holding course and speed (the nominal: follow the autopilot)"
+        return Asked(NOMINAL, "the nominal: follow the route (the autopilot)")
+    if re.search(_HOLD, q):
+        return Asked(FoilSpec("hold-course"), "hold the present heading and speed")
     for pattern, name, meaning in _CHARACTERISTIC_RULES:
         if re.search(pattern, q):
-            return FoilSpec("characteristic", characteristic=name), meaning
+            return Asked(FoilSpec("characteristic", characteristic=name), meaning)
     mentioned = [w for w in re.findall(r"\b[a-z]{1,4}\d+\b", q) if w not in {t.lower() for t in target_ids}]
     hint = f" (no target {mentioned[0].upper()!r}; targets: {', '.join(target_ids)})" if mentioned else ""
     raise RequestError(Problem("<question>", "", f"cannot understand {question!r}{hint}; you can ask, for example: "

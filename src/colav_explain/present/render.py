@@ -17,10 +17,10 @@ from typing import Any
 from PIL import Image, ImageDraw, ImageFont
 
 from colav_explain.errors import InputError, Problem
-from colav_explain.explain import vocabulary as voc
 from colav_explain.explain.api import explain_run
-from colav_explain.explain.characteristics import LABELS
 from colav_explain.pipeline import run_scenario
+from colav_explain.present import words as voc
+from colav_explain.present.explanation_json import explanation_dict
 from colav_explain.present.serialize import run_dict
 from colav_explain.present.web.palettes import palette as palette_colours
 from colav_explain.scenario.library import load
@@ -222,7 +222,7 @@ def _wrap(draw: ImageDraw.ImageDraw, text: str, font: Any, width: float) -> list
 
 def _role_label(entry: Doc) -> str:
     if entry["role"] == "alternative":
-        return f"Alternative ({LABELS.get(entry['characteristic'], entry['characteristic'])})"
+        return f"Alternative ({voc.WORDS['characteristics'].get(entry['characteristic'], entry['characteristic'])})"
     return str(ROLE_NAMES.get(entry["role"], entry["role"]))
 
 
@@ -244,8 +244,7 @@ def _draw_panel(image: Image.Image, x0: int, explanation: Doc, t: float, c: Doc)
         token, width, dash, _ = LINES.get(role, LINES["requested"])
         _line(draw, [(x, y + 9), (x + 26, y + 9)], c[token], width, dash)
         draw.text((x + 34, y), _role_label(entry), fill=c["text"], font=bold)
-        action = (f"{entry['maneuver']} · course {entry['course_deg']:03.0f}° · {voc.speed(entry['speed_mps'])}"
-                  if entry.get("available", True) else "no candidate has this characteristic")
+        action = entry["maneuver"] if entry.get("available", True) else "no such alternative"
         draw.text((x + 34, y + 18), action, fill=c["text"], font=body)
         y += 40
         if role == "fact":
@@ -261,9 +260,12 @@ def _draw_panel(image: Image.Image, x0: int, explanation: Doc, t: float, c: Doc)
     draw.text((x, y), "TARGETS", fill=c["muted"], font=small)
     y += 18
     for s in explanation.get("situations", []):
-        rule = f", Rule {s['rule']} ({s['role']})" if s["rule"] else ""
-        line = (f"{s['target_id']}: {s['situation']}{rule}; range {voc.distance(s['range_m'])}, bearing "
-                f"{s['bearing_deg']:03.0f}°, CPA {voc.distance(s['cpa_m'])} in {voc.seconds(s['tcpa_s'])}")
+        rule = f", Rule {s['clause']}" if s["clause"] and s["assessed"] else ""
+        what = voc.WORDS["situations"][s["situation"]] if s["assessed"] else "not yet assessed"
+        cpa = ("range opening" if s["opening"] else
+               f"CPA {voc.distance(s['cpa_m'])} in {voc.seconds(s['tcpa_s'])} if nothing changes")
+        line = (f"{s['target_id']}: {what}{rule}; range {voc.distance(s['range_m'])}, bearing "
+                f"{voc.course(math.radians(s['bearing_deg']))}, {cpa}")
         for part in _wrap(draw, line, body, right - x):
             draw.text((x, y), part, fill=c["text"], font=body)
             y += 17
@@ -313,7 +315,7 @@ def render_command(scenario: str, out: str, at_time_s: float | None = None, pale
     try:
         if suffix == ".png":
             t = at_time_s if at_time_s is not None else float(doc["metrics"]["first_maneuver_time_s"] or 0.0)
-            explanation = explain_run(run, t).to_dict()
+            explanation = explanation_dict(explain_run(run, t))
             snapshot(doc, explanation, t, palette).save(path)
             return (f"wrote {path}: snapshot at t = {t:g} s, decision point t = {explanation['decision_time_s']:g} s, "
                     f"{palette} palette")

@@ -11,7 +11,8 @@ from typing import Any
 
 from colav_explain.metrics import RunMetrics, run_metrics
 from colav_explain.pipeline import RunRecord
-from colav_explain.planner.report import (
+from colav_explain.planner.sbmpc import PlanResult
+from colav_explain.present.plan_json import (
     candidate_costs,
     candidate_measures,
     offset_deg,
@@ -20,7 +21,6 @@ from colav_explain.planner.report import (
     trajectory_dict,
     trajectory_indices,
 )
-from colav_explain.planner.sbmpc import PlanResult
 from colav_explain.units import course_deg_0_360
 
 RUN_FORMAT_VERSION = 1

@@ -24,7 +24,8 @@ from starlette.middleware.gzip import GZipMiddleware
 
 from colav_explain.errors import InputError, Problem, ScenarioError
 from colav_explain.explain.api import ask_run, explain_run
-from colav_explain.explain.characteristics import CHARACTERISTICS, LABELS
+from colav_explain.explain.characteristics import CHARACTERISTICS
+from colav_explain.present.explanation_json import explanation_dict
 from colav_explain.present.web import study
 from colav_explain.present.web.middleware import BodyLimitMiddleware, CrashGuardMiddleware, problem_dicts
 from colav_explain.present.web.models import (
@@ -39,6 +40,7 @@ from colav_explain.present.web.models import (
 from colav_explain.present.web.palettes import STATIC_DIR, palettes
 from colav_explain.present.web.runs import SCENARIO_ID, CachedRun, RunCache, validate_text
 from colav_explain.present.web.store import ConflictError, NotFoundError, Store, default_db_path
+from colav_explain.present.words import WORDS
 from colav_explain.scenario.library import library_dir
 
 DEFAULT_SCENARIO = "trial-1-head-on"
@@ -98,7 +100,7 @@ def _run_response(cached: CachedRun, request: Request, status_code: int = 200) -
 
 def _config(default_scenario: str) -> dict[str, Any]:
     return {"default_scenario": default_scenario, "characteristics": [
-        {"id": c, "label": LABELS[c]} for c in CHARACTERISTICS], "palettes": palettes(),
+        {"id": c, "label": WORDS["characteristics"][c]} for c in CHARACTERISTICS], "palettes": palettes(),
         "study": {"trials": list(study.DEFAULT_TRIALS), **study.questionnaire()},
         "max_body_bytes": MAX_BODY_BYTES}
 
@@ -157,11 +159,16 @@ def create_app(db_path: str | Path | None = None, scenario_dir: str | Path | Non
     def explain(body: ExplainRequest) -> Response:
         foil = body.foil.model_dump() if body.foil is not None else None
         run = runs.get(body.scenario_id).run
-        return _json(explain_run(run, body.at_time_s, foil, body.limit_s, alternative=body.alternative).to_dict())
+        return _json(explanation_dict(explain_run(run, body.at_time_s, foil, body.limit_s,
+                                                  alternative=body.alternative)))
 
     @app.post("/api/ask", summary="Answer a question in words, e.g. 'why not turn to port?'")
     def ask(body: AskRequest) -> Response:
-        return _json(ask_run(runs.get(body.scenario_id).run, body.question, body.at_time_s).to_dict())
+        return _json(explanation_dict(ask_run(runs.get(body.scenario_id).run, body.question, body.at_time_s)))
+
+    @app.get("/api/words", summary="The wording and rounding table shared by the texts, the page and the images")
+    def words() -> Response:
+        return _json(WORDS)
 
     @app.post("/api/decisions", status_code=201, summary="Store an accept/decline decision")
     def add_decision(body: DecisionRequest) -> Response:

@@ -1,6 +1,6 @@
 """A plan's contents as JSON-ready dicts in navigator units (degrees, 0-360 courses).
 
-Shared by the run document (``present.serialize``) and the explanation document (``explain.api``).
+Shared by the run document (``present.serialize``) and the explanation document (``present.explanation_json``).
 """
 
 from __future__ import annotations
