@@ -94,7 +94,7 @@ def test_demand_driven_foils(runs):
     assert foil_text(e, requested).startswith("The requested maneuver would")
     for kind in ("earlier-cpa", "later-cpa", "pass-astern", "pass-ahead"):
         if kind.startswith("pass-"):       # both targets are head-on: a one-line reason and a suggestion
-            with pytest.raises(RequestError, match="head-on.*why not keep further from TS1"):
+            with pytest.raises(RequestError, match=r"head-on.*why not keep further from TS1"):
                 explain_run(run, 0.0, {"kind": kind, "target": "TS1"})
             continue
         e = explain_run(run, 0.0, {"kind": kind, "target": "TS1"})

@@ -14,10 +14,10 @@ from colav_explain.explain.characteristics import CHARACTERISTICS, CONSTRAINTS
 from colav_explain.explain.contrast import contrast, minimal_sufficient
 from colav_explain.explain.foils import NOMINAL, FoilSpec
 from colav_explain.planner.cost import COST_NAMES
-from colav_explain.present import words as voc
-from colav_explain.present.explanation_json import explanation_dict
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.sbmpc import PlannerMemory, plan
+from colav_explain.present import words as voc
+from colav_explain.present.explanation_json import explanation_dict
 from colav_explain.sim.guidance import RouteGeometry
 from colav_explain.sim.state import Observation, OwnShipState, TargetStates
 from colav_explain.sim.vessel_models import TELEMETRON
@@ -120,7 +120,8 @@ def test_msx_worked_example():
 @given(st.lists(target, min_size=1, max_size=2), params_st)
 def test_text_states_the_measure_the_json_states(targets, params):
     p = plan(observation(targets), PlannerMemory(), params)
-    e = explanation_dict(explain_plan(p, [("nominal", NOMINAL), ("alternative", FoilSpec("characteristic", "port-turn"))]))
+    foils = [("nominal", NOMINAL), ("alternative", FoilSpec("characteristic", "port-turn"))]
+    e = explanation_dict(explain_plan(p, foils))
     for foil in e["foils"]:
         name = foil["explaining_cost"]
         if name is None or not foil["explaining_cost_significant"]:

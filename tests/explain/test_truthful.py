@@ -198,6 +198,7 @@ def test_the_wording_table_rounds_speeds_angles_courses_and_durations():
     assert words.angle(math.radians(-44.6)) == "45°" and words.angle_deg(math.radians(-44.6)) == -45
     assert words.course(math.radians(-0.3)) == "000°" and words.course(math.radians(359.6)) == "000°"
     assert words.course(math.radians(45.4)) == "045°"
-    assert words.seconds(95.4) == "95 s" and words.seconds(135.0) == "2 min 15 s" and words.seconds(119.6) == "2 min 00 s"
+    assert words.seconds(95.4) == "95 s" and words.seconds(135.0) == "2 min 15 s"
+    assert words.seconds(119.6) == "2 min 00 s"
     assert words.clause("17(a)(i)") == "Rule 17(a)(i) (the stand-on vessel keeps her course and speed)"
     assert set(words.WORDS["clauses"]) == {"13", "14", "15", "16", "17(a)(i)", "17(a)(ii)", "17(b)", "17(c)"}

@@ -66,10 +66,20 @@ def test_config_lists_characteristics_palettes_and_the_questionnaire(client: Tes
     assert len(cfg["study"]["trials"]) == 4
 
 
+def test_words_endpoint_serves_the_one_wording_and_rounding_table(client: TestClient) -> None:
+    from colav_explain.present.words import WORDS
+
+    table = client.get("/api/words").json()
+    assert table == WORDS
+    assert table["rounding"]["distance"]["steps_m"] == [[0, 1], [100, 5], [1000, 10]]
+    assert {c["id"]: c["label"] for c in client.get("/api/config").json()["characteristics"]} == \
+        table["characteristics"]
+
+
 def test_openapi_schema_documents_every_endpoint(client: TestClient) -> None:
     paths = client.get("/openapi.json").json()["paths"]
     for path in ("/api/config", "/api/scenarios", "/api/scenarios/{scenario_id}", "/api/scenarios/validate",
-                 "/api/runs", "/api/explain", "/api/ask", "/api/decisions", "/api/study/sessions",
+                 "/api/runs", "/api/explain", "/api/ask", "/api/words", "/api/decisions", "/api/study/sessions",
                  "/api/study/sessions/{session_id}", "/api/study/sessions/{session_id}/trials",
                  "/api/study/sessions/{session_id}/questionnaire", "/api/study/export.csv"):
         assert path in paths, path

@@ -31,7 +31,8 @@ def test_concurrent_burst_of_explanations_all_correct(live: LiveServer) -> None:
     run = live.app.state.runs.get(TRIAL_1).run
     bodies = [{"scenario_id": TRIAL_1, "at_time_s": 5.0 * (i % 30), "foil": FOILS[i % len(FOILS)]}
               for i in range(40)]
-    expected = {i: _summary(explanation_dict(explain_run(run, b["at_time_s"], b["foil"]))) for i, b in enumerate(bodies)}
+    expected = {i: _summary(explanation_dict(explain_run(run, b["at_time_s"], b["foil"])))
+                for i, b in enumerate(bodies)}
 
     def ask(i: int) -> tuple[int, int, dict[str, Any]]:
         with httpx.Client(base_url=live.url, timeout=30.0) as c:

@@ -224,9 +224,11 @@ def contrast(plan: PlanResult, fact: int, foil: int, thresholds: Thresholds = DE
     reasons = ((explaining,) if explaining else ()) + tuple(t.name for t in better)
     # a lower collision cost of the foil is a cost of the fact only where the fact passes closer (the
     # hazard also weighs time: a wider pass sooner can cost more, and a wider pass is never a cost)
-    worse = tuple(t.name for t in sorted((t for t in terms if t.difference > 0 and t.significant
-                                          and not (t.name == "collision" and t.measure["fact_m"] >= t.measure["foil_m"])),
-                                         key=lambda t: -t.difference))
+    def costs_fact(t: TermContrast) -> bool:
+        wider = t.name == "collision" and t.measure["fact_m"] >= t.measure["foil_m"]
+        return t.difference > 0 and t.significant and not wider
+
+    worse = tuple(t.name for t in sorted(filter(costs_fact, terms), key=lambda t: -t.difference))
     fact_view, foil_view = candidate(plan, fact), candidate(plan, foil)
     cpa_trades = _cpa_trade_offs(plan, fact_view, foil_view, thresholds) if fact != foil else ()
     if "collision" in worse:

@@ -66,7 +66,8 @@ def _closest(run: RunRecord, start_index: int, until_s: float, override: Order |
 
 def _recorded_closest(run: RunRecord, from_s: float, until_s: float) -> dict[str, float]:
     span = (run.times_s >= from_s - 1e-9) & (run.times_s <= until_s + 1e-9)
-    d = np.hypot(run.targets_north_m[:, span] - run.own_north_m[span], run.targets_east_m[:, span] - run.own_east_m[span])
+    d = np.hypot(run.targets_north_m[:, span] - run.own_north_m[span],
+                 run.targets_east_m[:, span] - run.own_east_m[span])
     return {tid: float(d[i].min()) for i, tid in enumerate(run.target_ids)}
 
 

@@ -43,7 +43,7 @@ def _speed_word(c: Candidate, d: Decision) -> str:
 
 
 def order(c: Candidate, d: Decision) -> str:
-    """'alter course 45° to starboard, to 045°, keep 15.6 kn'; 'stop'; 'follow the route (course 327°), keep 15.6 kn'."""
+    """'alter course 45° to starboard, to 045°, keep 15.6 kn'; 'stop'; 'follow the route (course 327°), ...'."""
     if c.stops and c.holds_course:
         return "stop"
     if c.stops:
@@ -135,7 +135,8 @@ def reason(t: TermContrast, foil_noun: str) -> str:
     if t.name == "transition":
         return f"no {m['foil']} with {m['target']}"
     if t.name == "speed_deviation":
-        slower = "stopping" if m["ref_mps"] + m["foil_mps"] <= 0 else f"slowing to {w.speed(m['ref_mps'] + m['foil_mps'])}"
+        foil_speed = m["ref_mps"] + m["foil_mps"]
+        slower = "stopping" if foil_speed <= 0 else f"slowing to {w.speed(foil_speed)}"
         return f"keeping {w.speed(m['ref_mps'] + m['fact_mps'])} instead of {slower}"
     if t.name == "course_deviation":
         return (f"a course closer to the route ({w.angle(m['fact_rad'])} off the route's course instead of "
@@ -242,7 +243,7 @@ def unavailable_text(e: Explanation, u: Unavailable) -> str:
 
 
 def timing_text(e: Explanation, t: Timing) -> str:
-    """'The same maneuver 10 s later (ordered at t = 105 s) would pass TS1 at 120 m instead of 180 m.'"""
+    """The same maneuver shifted: 'The same maneuver 10 s later ... would pass TS1 at 120 m instead of 180 m.'."""
     which = f"{w.seconds(abs(t.shift_s))} {'later' if t.shift_s > 0 else 'earlier'}"
     head = f"The same maneuver {which} (ordered at t = {t.order_time_s:g} s, simulated)"
     diffs = [o for o in t.outcomes if abs(o.shifted_m - o.on_time_m) >= TIMING_NOTICE_M]
@@ -250,8 +251,8 @@ def timing_text(e: Explanation, t: Timing) -> str:
         return f"{head} would make no notable difference: every closest approach within {TIMING_NOTICE_M:g} m."
     parts = []
     for o in diffs:
-        inside = f", inside its {w.distance(o.safety_distance_m)} safety distance" if o.shifted_m < o.safety_distance_m \
-            else ""
+        inside = (f", inside its {w.distance(o.safety_distance_m)} safety distance"
+                  if o.shifted_m < o.safety_distance_m else "")
         parts.append(f"{o.target_id} at {w.distance(o.shifted_m)} instead of {w.distance(o.on_time_m)}{inside}")
     return f"{head} would pass " + "; ".join(parts) + "."
 

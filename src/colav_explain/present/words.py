@@ -6,7 +6,6 @@ names things exactly as the texts and the images do. Every function here reads i
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 from colav_explain.units import course_deg_0_360, deg, mps_to_knots
@@ -51,7 +50,8 @@ WORDS: dict[str, Any] = {
         "reduced-speed": "has a reduced speed", "port-turn": "is a port turn", "starboard-turn": "is a starboard turn",
         "closer-to-route": "is closer to the route", "farther-from-route": "is farther from the route",
         "hold-course": "holds the present heading at full speed", "stop": "stops",
-        "candidate": "is that candidate", "larger-cpa": "passes {target} wider", "earlier-cpa": "passes {target} earlier",
+        "candidate": "is that candidate", "larger-cpa": "passes {target} wider",
+        "earlier-cpa": "passes {target} earlier",
         "later-cpa": "passes {target} later", "pass-astern": "passes astern of {target}",
         "pass-ahead": "passes ahead of {target}", "nominal": "follows the route",
     },
@@ -71,7 +71,7 @@ def distance(value_m: float) -> str:
     if value_m >= rule["nautical_mile_m"]:
         return f"{value_m / rule['nautical_mile_m']:.{rule['nautical_mile_decimals']}f} NM"
     step = max(s for start, s in rule["steps_m"] if value_m >= start) if value_m >= 0 else 1
-    rounded = int(round(value_m / step) * step)
+    rounded = round(value_m / step) * step
     return f"{rounded:,}".replace(",", rule["thousands_separator"]) + " m"
 
 
@@ -87,7 +87,7 @@ def angle(value_rad: float) -> str:
 
 def angle_deg(value_rad: float) -> int:
     """An angle as the whole, signed number of degrees the texts show."""
-    return int(round(deg(value_rad)))
+    return round(deg(value_rad))
 
 
 def course(value_rad: float) -> str:
@@ -98,7 +98,7 @@ def course(value_rad: float) -> str:
 
 def seconds(value_s: float) -> str:
     """A duration: '95 s', '2 min 15 s'."""
-    s = int(round(value_s))
+    s = round(value_s)
     if s < _R["duration"]["minutes_from_s"]:
         return f"{s} s"
     return f"{s // 60} min {s % 60:02d} s"
@@ -118,7 +118,3 @@ def requirement(kind: str, target: str | None = None) -> str:
     """What a foil request asks of a candidate: 'is a port turn', 'passes astern of TS1'."""
     return str(WORDS["requirements"][kind]).replace("{target}", target or "")
 
-
-def finite(value: float) -> bool:
-    """Whether a number can be worded."""
-    return math.isfinite(value)
