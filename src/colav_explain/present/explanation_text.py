@@ -135,22 +135,30 @@ def reason(t: TermContrast, foil_noun: str) -> str:
     if t.name == "transition":
         return f"no {m['foil']} with {m['target']}"
     if t.name == "speed_deviation":
-        foil_speed = m["ref_mps"] + m["foil_mps"]
-        slower = "stopping" if foil_speed <= 0 else f"slowing to {w.speed(foil_speed)}"
-        return f"keeping {w.speed(m['ref_mps'] + m['fact_mps'])} instead of {slower}"
+        return f"keeping {w.speed(m['ref_mps'] + m['fact_mps'])} instead of {_slowing(m['ref_mps'] + m['foil_mps'])}"
     if t.name == "course_deviation":
         return (f"a course closer to the route ({w.angle(m['fact_rad'])} off the route's course instead of "
                 f"{w.angle(m['foil_rad'])})")
-    unit = w.speed if t.name == "speed_change" else w.angle
-    key = "mps" if t.name == "speed_change" else "rad"
-    what = "speed" if t.name == "speed_change" else "course offset"
-    if abs(m[f"fact_{key}"]) < 1e-9:
-        return f"keeping the {what} in force instead of changing it by {unit(abs(m[f'foil_{key}']))}"
-    return f"a smaller change of {what} ({unit(abs(m[f'fact_{key}']))} instead of {unit(abs(m[f'foil_{key}']))})"
+    what, fact, foil = _change(t)
+    if fact is None:
+        return f"keeping the {what} in force instead of changing it by {foil}"
+    return f"a smaller change of {what} ({fact} instead of {foil})"
 
 
 def _in(tcpa_s: float) -> str:
     return f" in {w.seconds(tcpa_s)} " if tcpa_s > 0 else " "
+
+
+def _slowing(speed_mps: float) -> str:
+    return "stopping" if speed_mps <= 0 else f"slowing to {w.speed(speed_mps)}"
+
+
+def _change(t: TermContrast) -> tuple[str, str | None, str]:
+    """A speed or course-offset change term: what changes, the fact's change (None: no change), the foil's."""
+    m = t.measure
+    unit, key, what = (w.speed, "mps", "speed") if t.name == "speed_change" else (w.angle, "rad", "course offset")
+    fact = None if abs(m[f"fact_{key}"]) < 1e-9 else unit(abs(m[f"fact_{key}"]))
+    return what, fact, unit(abs(m[f"foil_{key}"]))
 
 
 def cost(t: TermContrast) -> str:
@@ -164,15 +172,12 @@ def cost(t: TermContrast) -> str:
     if t.name == "transition":
         return f"{m['fact']} with {m['target']}"
     if t.name == "speed_deviation":
-        speed = m["ref_mps"] + m["fact_mps"]
-        return "stopping" if speed <= 0 else f"slowing to {w.speed(speed)}"
+        return _slowing(m["ref_mps"] + m["fact_mps"])
     if t.name == "course_deviation":
         return (f"a larger course deviation from the route ({w.angle(m['fact_rad'])} instead of "
                 f"{w.angle(m['foil_rad'])})")
-    unit = w.speed if t.name == "speed_change" else w.angle
-    key = "mps" if t.name == "speed_change" else "rad"
-    what = "speed" if t.name == "speed_change" else "course offset"
-    return f"a larger change of {what} ({unit(abs(m[f'fact_{key}']))} instead of {unit(abs(m[f'foil_{key}']))})"
+    what, fact, foil = _change(t)
+    return f"a larger change of {what} ({fact} instead of {foil})"
 
 
 def _cpa_cost(t: CpaTradeOff, foil_noun: str) -> str:
