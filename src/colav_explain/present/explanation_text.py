@@ -16,6 +16,8 @@ from colav_explain.units import KNOT_MPS
 
 SAME_SPEED_MPS = 0.25 * KNOT_MPS
 """A commanded speed within this of the present speed keeps the speed."""
+CAVEAT_MANEUVER = "a prediction: re-planning every period may ease the maneuver and pass closer"
+CAVEAT_NOMINAL = "a prediction: the targets are assumed to keep their course and speed"
 TIMING_NOTICE_M = 10.0
 """A shifted maneuver's closest approach differing by less than this is 'no notable difference'."""
 
@@ -82,7 +84,8 @@ def _pass(p: TargetPass, with_time: bool = True) -> str:
 
 def _situation_line(s: TargetSituation, assess_range_m: float) -> str:
     if not s.assessed:
-        why = f"beyond the planner's {w.distance(assess_range_m)} range" if s.range_m >= assess_range_m else "passed"
+        beyond = s.range_m >= assess_range_m and not s.opening
+        why = f"beyond the planner's {w.distance(assess_range_m)} range" if beyond else "passed"
         head = f"{s.target_id}: not yet assessed ({why})"
     else:
         role = w.WORDS["roles"][s.role] if s.situation != "head-on" else ""  # in a head-on both give way
@@ -115,8 +118,9 @@ def _prediction(e: Explanation) -> list[str]:
     closing = [p for p in e.fact.passes if p.tcpa_s > 0 or p.hazard]
     lines = []
     if closing:
-        lines.append("  Holding this maneuver, it is predicted to pass " + "; ".join(_pass(p) for p in closing)
-                     + " (a prediction: re-planning every period may ease the maneuver and pass closer).")
+        holding = "Following the route" if e.fact.nominal else "Holding this maneuver"
+        lines.append(f"  {holding}, it is predicted to pass " + "; ".join(_pass(p) for p in closing)
+                     + f" ({CAVEAT_NOMINAL if e.fact.nominal else CAVEAT_MANEUVER}).")
     shortfalls = [f"passes {_pass(p, with_time=False)}" for p in e.fact.hazards]
     shortfalls += [f"strains {_break(b)}" for b in e.fact.breaks]
     if shortfalls:
