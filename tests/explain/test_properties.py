@@ -6,7 +6,7 @@ import itertools
 import math
 
 import numpy as np
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from colav_explain.explain.api import explain_plan
@@ -85,9 +85,8 @@ def test_paper_definitions_hold_for_every_characteristic(targets, params, memory
 @given(st.lists(target, min_size=1, max_size=2), params_st, st.integers(0, 38))
 def test_msx_is_sufficient_and_minimal(targets, params, foil_index):
     p = plan(observation(targets), PlannerMemory(), params)
+    assume(foil_index != p.chosen_index)
     c = contrast(p, p.chosen_index, foil_index)
-    if c.same:
-        return
     adv = {t.name: t.foil_cost - t.fact_cost for t in c.terms}
     d = -sum(v for v in adv.values() if v < 0)
     plus = c.msx_plus

@@ -1,4 +1,4 @@
-"""The contrastive explanation engine (paper §2.3 and §3): fact, foils, F_exp, f_exp, MSX, text."""
+"""The contrastive explanation engine (paper §2.3 and §3): a typed Explanation (fact, foils, F_exp, f_exp, MSX)."""
 
 from colav_explain.explain.api import Explanation, ask_run, explain, explain_plan, explain_run
 
