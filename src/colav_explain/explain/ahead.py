@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from colav_explain.errors import Problem, RequestError
 from colav_explain.pipeline import LoopState, RunRecord, simulate
 from colav_explain.planner.sbmpc import PlanResult
+from colav_explain.scenario.limits import MAX_LOOK_AHEAD_S
 
 DEFAULT_LIMIT_S = 120.0
 """How far ahead the search looks by default (the predicted states are less reliable beyond)."""
@@ -94,8 +95,9 @@ def look_ahead(run: RunRecord, at_time_s: float = 0.0, limit_s: float = DEFAULT_
     search reads the recorded plans and forks the loop only past the run's end (or always, with ``fork``).
     """
     check_time(run, at_time_s)
-    if not limit_s > 0:
-        raise RequestError(Problem("<request>", "limit_s", f"expected a positive time limit, got {limit_s!r}"))
+    if not 0 < limit_s <= MAX_LOOK_AHEAD_S:
+        raise RequestError(Problem("<request>", "limit_s", f"expected a time limit in (0, {MAX_LOOK_AHEAD_S:g}] s, "
+                                                           f"got {limit_s!r}"))
     index = first_plan_index(run, at_time_s)
     until = max(run.plans[index].time_s, at_time_s) + limit_s
     found: list[tuple[LoopState, PlanResult]] = []
