@@ -12,6 +12,7 @@ import pytest
 from fastapi import FastAPI
 
 from colav_explain.explain.api import ask_run, explain_run
+from colav_explain.present.explanation_json import explanation_dict
 from colav_explain.present.web import server
 from colav_explain.present.web.runs import UPLOAD_NAME
 from colav_explain.present.web.server import create_app
@@ -66,10 +67,20 @@ def test_config_lists_characteristics_palettes_and_the_questionnaire(client: Tes
     assert len(cfg["study"]["trials"]) == 4
 
 
+def test_words_endpoint_serves_the_one_wording_and_rounding_table(client: TestClient) -> None:
+    from colav_explain.present.words import WORDS
+
+    table = client.get("/api/words").json()
+    assert table == WORDS
+    assert table["rounding"]["distance"]["steps_m"] == [[0, 1], [100, 5], [1000, 10]]
+    assert {c["id"]: c["label"] for c in client.get("/api/config").json()["characteristics"]} == \
+        table["characteristics"]
+
+
 def test_openapi_schema_documents_every_endpoint(client: TestClient) -> None:
     paths = client.get("/openapi.json").json()["paths"]
     for path in ("/api/config", "/api/scenarios", "/api/scenarios/{scenario_id}", "/api/scenarios/validate",
-                 "/api/runs", "/api/explain", "/api/ask", "/api/decisions", "/api/study/sessions",
+                 "/api/runs", "/api/explain", "/api/ask", "/api/words", "/api/decisions", "/api/study/sessions",
                  "/api/study/sessions/{session_id}", "/api/study/sessions/{session_id}/trials",
                  "/api/study/sessions/{session_id}/questionnaire", "/api/study/export.csv"):
         assert path in paths, path
@@ -195,7 +206,7 @@ def test_explain_default_is_the_engine_answer(app: FastAPI, client: TestClient) 
     for at in (0.0, 45.0, 200.0):
         r = client.post("/api/explain", json={"scenario_id": TRIAL_1, "at_time_s": at})
         assert r.status_code == 200
-        assert r.json() == plain(explain_run(run_of(app), at).to_dict())
+        assert r.json() == plain(explanation_dict(explain_run(run_of(app), at)))
 
 
 @pytest.mark.parametrize("foil", [
@@ -209,7 +220,7 @@ def test_explain_default_is_the_engine_answer(app: FastAPI, client: TestClient) 
 def test_explain_with_a_foil(app: FastAPI, client: TestClient, foil: dict[str, Any]) -> None:
     r = client.post("/api/explain", json={"scenario_id": TRIAL_1, "at_time_s": 0, "foil": foil})
     assert r.status_code == 200
-    assert r.json() == plain(explain_run(run_of(app), 0.0, foil).to_dict())
+    assert r.json() == plain(explanation_dict(explain_run(run_of(app), 0.0, foil)))
 
 
 def test_explain_with_an_alternative_and_a_requested_foil(app: FastAPI, client: TestClient) -> None:
@@ -217,7 +228,7 @@ def test_explain_with_an_alternative_and_a_requested_foil(app: FastAPI, client: 
     r = client.post("/api/explain", json={"scenario_id": TRIAL_1, "foil": foil, "alternative": "reduced-speed"})
     roles = {f["role"]: f for f in r.json()["foils"]}
     assert roles["alternative"]["characteristic"] == "reduced-speed" and "requested" in roles
-    assert r.json() == plain(explain_run(run_of(app), 0.0, foil, alternative="reduced-speed").to_dict())
+    assert r.json() == plain(explanation_dict(explain_run(run_of(app), 0.0, foil, alternative="reduced-speed")))
 
 
 @pytest.mark.parametrize(("body", "status", "key"), [
@@ -248,7 +259,7 @@ def test_ask_maps_a_question_to_a_foil(app: FastAPI, client: TestClient) -> None
     q = "why not turn to port?"
     r = client.post("/api/ask", json={"scenario_id": TRIAL_1, "at_time_s": 0, "question": q})
     assert r.status_code == 200 and r.json()["question"] == q and r.json()["interpreted_as"]
-    assert r.json() == plain(ask_run(run_of(app), q, 0.0).to_dict())
+    assert r.json() == plain(explanation_dict(ask_run(run_of(app), q, 0.0)))
 
 
 @pytest.mark.parametrize(("question", "status"), [("colourless green ideas sleep furiously", 422), ("", 422),

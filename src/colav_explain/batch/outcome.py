@@ -37,17 +37,17 @@ def invariants(plan: PlanResult) -> tuple[bool, bool, bool]:
     Returns (every foil differs from the fact, the fact is at most as costly as every foil, f_exp ∈ F_exp and
     F_exp is exactly the terms where the fact is cheaper, non-empty when the foil costs more).
     """
-    doc = explain(plan).to_dict()
-    fact = doc["fact"]
-    foils = doc["foils"]
-    differs = all(f["candidate_index"] != fact["candidate_index"] for f in foils)
-    cheapest = all(fact["total_cost"] <= f["total_cost"] for f in foils)
+    e = explain(plan)
+    fact = e.fact
+    differs = all(f.candidate.index != fact.index for f in e.foils)
+    cheapest = all(fact.total_cost <= f.candidate.total_cost for f in e.foils)
     in_fexp = True
-    for f in foils:
-        cheaper = [t["name"] for t in f["terms"] if t["fact"] < t["foil"]]
-        in_fexp &= list(f["f_exp"]) == cheaper
-        in_fexp &= f["explaining_cost"] is None or f["explaining_cost"] in f["f_exp"]
-        in_fexp &= f["total_cost"] <= fact["total_cost"] or bool(f["f_exp"])
+    for f in e.foils:
+        c = f.contrast
+        cheaper = [t.name for t in c.terms if t.fact_cost < t.foil_cost]
+        in_fexp &= list(c.f_exp) == cheaper
+        in_fexp &= c.explaining_cost is None or c.explaining_cost in c.f_exp
+        in_fexp &= f.candidate.total_cost <= fact.total_cost or bool(c.f_exp)
     return differs, cheapest, bool(in_fexp)
 
 

@@ -22,6 +22,8 @@ from fastapi.responses import Response
 from colav_explain.errors import InputError, Problem
 from colav_explain.explain.api import explain_run
 from colav_explain.pipeline import run_scenario
+from colav_explain.present.explanation_json import explanation_dict
+from colav_explain.present.explanation_text import explanation_text
 from colav_explain.present.serialize import dumps
 from colav_explain.scenario.ais import Decoded, feed
 from colav_explain.scenario.io import parse_scenario
@@ -110,7 +112,7 @@ class LiveFeed:
                 "origin": doc["origin"], "own": ship(doc["own_ship"], None),
                 "targets": [ship(t, i) for i, t in enumerate(doc["targets"])],
                 "skipped": {**dict(decoded.skipped), **dict(picture.skipped)}, "notes": picture.notes,
-                "explanation": explanation.to_dict(), "text": explanation.text}
+                "explanation": explanation_dict(explanation), "text": explanation_text(explanation)}
 
     def run(self, stop: threading.Event, period_s: float) -> None:
         """Plan every ``period_s`` until ``stop`` is set."""
