@@ -56,6 +56,7 @@ class _PlanDigest:
     """What is kept of one plan."""
 
     time_s: float
+    active: bool
     course_offset_rad: float
     speed_factor: float
     total_cost: float
@@ -94,7 +95,7 @@ class _Recorder:
         self.changes += (in_force != self.last) + (chosen != in_force)  # a reset by inactive plans, then this plan
         self.last = chosen
         k = result.chosen_index
-        self.plans.append(_PlanDigest(result.time_s, chosen[0], chosen[1], float(result.total_cost[k]),
+        self.plans.append(_PlanDigest(result.time_s, result.active, chosen[0], chosen[1], float(result.total_cost[k]),
                                       {n: float(v[k]) for n, v in result.costs.items()},
                                       result.encounter.situation.tolist(), result.assessed.tolist(),
                                       result.encounter.tcpa_s.tolist()))
@@ -216,7 +217,7 @@ def _compact(scenario: Scenario, params: SbmpcParams, rec: _Recorder, a: dict[st
         if p is None:
             plans.append({"time_s": t, "active": False, "course_offset_deg": 0.0, "speed_factor": 1.0})
         else:
-            plans.append({"time_s": t, "active": True, "course_offset_deg": round(deg(p.course_offset_rad), 6),
+            plans.append({"time_s": t, "active": p.active, "course_offset_deg": round(deg(p.course_offset_rad), 6),
                           "speed_factor": p.speed_factor, "total_cost": p.total_cost, "costs": p.costs,
                           "situations": [enc.SITUATIONS[c] for c in p.situations]})
 
