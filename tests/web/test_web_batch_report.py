@@ -60,4 +60,4 @@ def test_the_reported_command_replays_and_explains_the_case(browser, report):
                          timeout=120, check=False)
     assert out.returncode == 0, out.stderr
     assert "the CAS will alter course 45° to starboard" in out.stdout     # trial 1's first decision, 60 s ahead
-    assert out.stdout.startswith("In 60 s (t = 95 s)")
+    assert out.stdout.startswith("In 60 s (t = 95 s, heading 000°)")

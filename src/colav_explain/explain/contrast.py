@@ -225,7 +225,8 @@ def contrast(plan: PlanResult, fact: int, foil: int, thresholds: Thresholds = DE
     # a lower collision cost of the foil is a cost of the fact only where the fact passes closer (the
     # hazard also weighs time: a wider pass sooner can cost more, and a wider pass is never a cost)
     def costs_fact(t: TermContrast) -> bool:
-        wider = t.name == "collision" and t.measure["fact_m"] >= t.measure["foil_m"]
+        wider = (t.name == "collision" and t.measure["fact_m"] is not None
+                 and t.measure["fact_m"] >= t.measure["foil_m"])
         return t.difference > 0 and t.significant and not wider
 
     worse = tuple(t.name for t in sorted(filter(costs_fact, terms), key=lambda t: -t.difference))
