@@ -50,13 +50,16 @@ def test_kernel_matches_brute_force_and_closed_form(own, targets, data):
         for i, t in enumerate(targets):
             d = [math.hypot(tn[i, j] - on[k, j], te[i, j] - oe[k, j]) for j in range(len(TIME))]
             j = int(np.argmin(d))
-            assert math.isclose(cpa[k, i], d[j], rel_tol=1e-12, abs_tol=1e-9) and tcpa[k, i] == TIME[j]
-            assert math.isclose(rel_n[k, i], tn[i, j] - on[k, j], abs_tol=1e-9)
-            assert math.isclose(rel_e[k, i], te[i, j] - oe[k, j], abs_tol=1e-9)
+            assert math.isclose(cpa[k, i], d[j], rel_tol=1e-12, abs_tol=1e-9)
+            # the kernel's CPA sample is a closest one (two samples may tie to rounding: either is right)
+            jk = int(np.flatnonzero(tcpa[k, i] == TIME)[0])
+            assert math.isclose(d[jk], d[j], rel_tol=1e-12, abs_tol=1e-9)
+            assert math.isclose(rel_n[k, i], tn[i, jk] - on[k, jk], abs_tol=1e-9)
+            assert math.isclose(rel_e[k, i], te[i, jk] - oe[k, jk], abs_tol=1e-9)
             assert (vn_c[k, i], ve_c[k, i]) == (o[2], o[3])
             # within the sampled window the closed form bounds the sampled CPA from below
             d_cf, t_cf = (float(x) for x in cpa_tcpa(t[0] - o[0], t[1] - o[1], t[2] - o[2], t[3] - o[3]))
-            assert cpa[k, i] >= d_cf - 1e-6
+            assert cpa[k, i] >= d_cf - 1e-4  # 0.1 mm: the closed form loses digits to cancellation near d = 0
             if t_cf <= TIME[-1]:
                 rel_speed = math.hypot(t[2] - o[2], t[3] - o[3])
                 assert cpa[k, i] <= d_cf + rel_speed * 0.25 + 1e-6
