@@ -45,6 +45,8 @@ MAX_DISTANCE_M = 100_000.0
 """Largest guidance or planner distance (LOS lookahead, acceptance radius, d_init, d_close, d_safe)."""
 MAX_WAYPOINTS = 1_000
 """Most waypoints of a route."""
+MAX_TRACK_POINTS = 20_000
+"""Most points of a recorded target track (a 2 h recording at 0.5 s)."""
 
 # time --------------------------------------------------------------------------------------------
 MAX_DURATION_S = 7_200.0

@@ -26,7 +26,8 @@ from starlette.routing import Route
 
 from colav_explain.errors import InputError, Problem, ScenarioError
 from colav_explain.explain.api import ask_run, explain_run
-from colav_explain.explain.characteristics import CHARACTERISTICS, LABELS
+from colav_explain.explain.characteristics import CHARACTERISTICS
+from colav_explain.present.explanation_json import explanation_dict
 from colav_explain.present.web import study
 from colav_explain.present.web.hosts import LOOPBACK_HOSTS, HostAllowlistMiddleware, allowed_hosts
 from colav_explain.present.web.middleware import BodyLimitMiddleware, CrashGuardMiddleware, problem_dicts
@@ -44,6 +45,7 @@ from colav_explain.present.web.palettes import STATIC_DIR, palettes
 from colav_explain.present.web.runs import SCENARIO_ID, CachedRun, RunCache
 from colav_explain.present.web.store import ConflictError, NotFoundError, Store, default_db_path
 from colav_explain.present.web.workers import OverloadError, WorkerPool
+from colav_explain.present.words import WORDS
 from colav_explain.scenario.library import library_dir
 
 DEFAULT_SCENARIO = "trial-1-head-on"
@@ -140,7 +142,7 @@ def _run_response(cached: CachedRun, request: Request, status_code: int = 200) -
 
 def _config(default_scenario: str) -> dict[str, Any]:
     return {"default_scenario": default_scenario, "characteristics": [
-        {"id": c, "label": LABELS[c]} for c in CHARACTERISTICS], "palettes": palettes(),
+        {"id": c, "label": WORDS["characteristics"][c]} for c in CHARACTERISTICS], "palettes": palettes(),
         "study": {"trials": list(study.DEFAULT_TRIALS), **study.questionnaire()},
         "max_body_bytes": MAX_BODY_BYTES}
 
@@ -210,12 +212,17 @@ def create_app(db_path: str | Path | None = None, scenario_dir: str | Path | Non
     def explain(body: ExplainRequest) -> Response:
         foil = body.foil.model_dump() if body.foil is not None else None
         run = runs.get(body.scenario_id).run
-        return _json(explain_run(run, body.at_time_s, foil, body.limit_s, alternative=body.alternative).to_dict())
+        return _json(explanation_dict(explain_run(run, body.at_time_s, foil, body.limit_s,
+                                                  alternative=body.alternative)))
 
     @app.post("/api/ask", summary="Answer a question in words, e.g. 'why not turn to port?'",
               responses=_errors(*_RUN_ERRORS))
     def ask(body: AskRequest) -> Response:
-        return _json(ask_run(runs.get(body.scenario_id).run, body.question, body.at_time_s).to_dict())
+        return _json(explanation_dict(ask_run(runs.get(body.scenario_id).run, body.question, body.at_time_s)))
+
+    @app.get("/api/words", summary="The wording and rounding table shared by the texts, the page and the images")
+    def words() -> Response:
+        return _json(WORDS)
 
     @app.post("/api/decisions", status_code=201, summary="Store an accept/decline decision",
               responses=_errors(*_RUN_ERRORS))
@@ -274,12 +281,23 @@ def bind_socket(host: str, port: int) -> socket.socket:
 
 
 def serve(host: str = "127.0.0.1", port: int = 8765, db_path: str | None = None,
-          scenario: str = DEFAULT_SCENARIO, allow_hosts: tuple[str, ...] = ()) -> None:
+          scenario: str = DEFAULT_SCENARIO, allow_hosts: tuple[str, ...] = (),
+          nmea_udp: tuple[str, int] | None = None, nmea_own_mmsi: int | None = None,
+          live_period_s: float = 5.0) -> None:
     """Serve the interface until interrupted; prints the address it listens on.
 
-    Requests are answered only for loopback names, ``host`` and the names in ``allow_hosts``.
+    Requests are answered only for loopback names, ``host`` and the names in ``allow_hosts``. With ``nmea_udp``
+    (host, port) it also keeps a live picture from the NMEA arriving there (``live.py``).
     """
     app = create_app(db_path=db_path, default_scenario=scenario, hosts=allowed_hosts(host, allow_hosts))
+    if nmea_udp is not None:
+        from colav_explain.present.web.live import LiveFeed, install_live, listen_udp
+
+        feed, stop = LiveFeed(own_mmsi=nmea_own_mmsi), threading.Event()
+        udp = listen_udp(feed, nmea_udp[0], nmea_udp[1], stop)
+        install_live(app, feed)
+        threading.Thread(target=feed.run, args=(stop, live_period_s), daemon=True, name="live-planner").start()
+        print(f"colav-explain: live picture from NMEA on udp://{nmea_udp[0]}:{udp.getsockname()[1]}", flush=True)
     sock = bind_socket(host, port)
     shown = f"[{host}]" if ":" in host else host
     if host not in LOOPBACK_HOSTS:
