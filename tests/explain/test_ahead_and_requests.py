@@ -119,8 +119,9 @@ def test_a_foil_is_never_the_fact_and_unavailable_foils_are_answers(runs):
     closer = explain_run(run, 0.0, limit_s=10.0, alternative="closer-to-route")  # nothing is closer than 0°
     assert [u.spec.characteristic for u in closer.unavailable] == [None, "closer-to-route"]
     assert "No candidate is closer to the route" in explanation_text(closer)
-    port = explain_run(run, 0.0, FoilSpec("candidate", course_offset_deg=45.0, speed_factor=1.0))
-    assert [u.role for u in port.unavailable] == ["requested"] and port.unavailable[0].fact_meets
+    same = explain_run(run, 0.0, FoilSpec("candidate", course_offset_deg=math.degrees(e.fact.course_offset_rad),
+                                          speed_factor=e.fact.speed_factor))
+    assert [u.role for u in same.unavailable] == ["requested"] and same.unavailable[0].fact_meets
 
 
 def test_explain_accepts_a_plan(runs):
@@ -134,18 +135,20 @@ def test_explain_accepts_a_plan(runs):
 
 def test_why_now_and_why_not_later_simulate_the_same_maneuver_shifted(runs):
     run = runs["trial-1-head-on"]
-    e = ask_run(run, "why not 90 s later?")       # TS1 is then at its CPA of 30 m (92 s after the decision)
+    now = ask_run(run, "why now?")
+    assert [t.shift_s for t in now.timings] == [-10.0, 10.0]
+    (tcpa_s,) = now.plan.encounter.tcpa_s   # ordered this late, TS1 is at its straight-line CPA (30 m)
+    shift_s = 5.0 * math.floor(tcpa_s / 5.0)
+    e = ask_run(run, f"why not {shift_s:g} s later?")
     (later,) = e.timings
-    assert later.shift_s == 90.0 and later.order_time_s == e.decision.time_s + 90.0
+    assert later.shift_s == shift_s and later.order_time_s == e.decision.time_s + shift_s
     on_time = {o.target_id: o.on_time_m for o in later.outcomes}
     assert on_time["TS1"] == pytest.approx(float(np.min(np.hypot(run.targets_north_m[0] - run.own_north_m,
                                                                   run.targets_east_m[0] - run.own_east_m))), abs=1e-6)
     assert later.outcomes[0].shifted_m < 60.0 < on_time["TS1"]     # far too late: about the straight-line CPA
-    assert "90 s later" in explanation_text(e) and "TS1 at" in timing_text(e, later)
-    now = ask_run(run, "why now?")
-    assert [t.shift_s for t in now.timings] == [-10.0, 10.0]
+    assert f"{shift_s:g} s later" in explanation_text(e) and "TS1 at" in timing_text(e, later)
     with pytest.raises(RequestError, match="no change"):
-        ask_run(run, "why not later?", 300.0)
+        ask_run(run, "why not later?", run.plans[-1].time_s)   # nothing changes after the last plan
 
 
 @pytest.mark.parametrize(("question", "kind", "extra"), [

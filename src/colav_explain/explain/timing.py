@@ -3,8 +3,9 @@
 From the run's loop state, the closed loop is forked twice: as the CAS decided (on time) and with the
 decision's orders shifted — earlier: the maneuver is ordered ``shift`` seconds before the decision point and
 held until it; later: the orders in force are kept ``shift`` seconds longer and the maneuver is ordered
-then. After that the planner runs on as usual. The outcome is the closest approach to each target within
-``window_s`` of the decision point (at most to the run's end); on time, it is read from the run itself.
+then. After that the planner runs on as usual. The outcome is the closest approach to each target until the
+planner's horizon after the later of the two orders (at most to the run's end), so that both have passed what
+the decision answers; on time, it is read from the run itself.
 """
 
 from __future__ import annotations
@@ -22,8 +23,6 @@ from colav_explain.sim.world import World
 
 DEFAULT_SHIFT_S = 10.0
 """How much earlier or later 'why not earlier/later?' shifts the maneuver unless a time is asked."""
-WINDOW_S = 180.0
-"""How long after the decision point the outcomes are compared."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -71,7 +70,7 @@ def _recorded_closest(run: RunRecord, from_s: float, until_s: float) -> dict[str
     return {tid: float(d[i].min()) for i, tid in enumerate(run.target_ids)}
 
 
-def shifted(run: RunRecord, point: DecisionPoint, shift_s: float, window_s: float = WINDOW_S) -> Timing:
+def shifted(run: RunRecord, point: DecisionPoint, shift_s: float) -> Timing:
     """The decision's maneuver ``shift_s`` later (negative: earlier), simulated (see module docstring)."""
     period = run.params.period_s
     if not point.triggered:
@@ -98,7 +97,7 @@ def shifted(run: RunRecord, point: DecisionPoint, shift_s: float, window_s: floa
             return before if time_s < order_at - 1e-9 else fact if time_s < order_at + 1e-9 else None
         return fact if time_s <= t_dec + 1e-9 else None
 
-    until = min(t_dec + window_s, float(run.times_s[-1]))
+    until = min(max(t_dec, order_at) + run.params.horizon_s, float(run.times_s[-1]))
     on_time = _recorded_closest(run, start_time, until)  # the run is the closed loop on time
     late = _closest(run, start, until, order)
     safe = dict(zip(point.plan.observation.targets.ids, point.plan.safe_distance_m.tolist(), strict=True))
