@@ -53,7 +53,7 @@ class RunFigures:
     first_action_ok: bool | None
     """Give-way or head-on roles only: the first maneuver turns to starboard or only slows down."""
     stand_on_ok: bool | None
-    """Stand-on targets only: the autopilot is followed (no offset) while every stand-on target is at 17(a)(i)."""
+    """Stand-on targets only: course and speed kept (no change of maneuver) while every target is at 17(a)(i)."""
     port_turns_for_port_crosser: int
     """Plans choosing a port offset with a port-side crosser assessed (Rule 17(c))."""
     quick_changes: int
@@ -155,7 +155,9 @@ def _stand_on(run: RunRecord) -> bool | None:
         return None
     for p in run.plans:
         stages = p.stand_on_stage[p.assessed]
-        if stages.size and (stages == enc.STAND_ON_KEEP).all() and p.maneuvers:
+        kept = (p.chosen_course_offset_rad, p.chosen_speed_factor) == (p.memory_in.course_offset_rad,
+                                                                       p.memory_in.speed_factor)
+        if stages.size and (stages == enc.STAND_ON_KEEP).all() and not kept:
             return False
     return True
 

@@ -72,6 +72,10 @@ class Measures:
     """(k, i) max_t C R for the target (0 if not relevant)."""
     hazard_time_s: Array
     """(k, i) time of that maximum (nan if none)."""
+    tail_hazard: Array
+    """(k, i) C R at the CPA of the straight-line tail beyond the horizon (0 if none; ``planner.cpa``)."""
+    tail_hazard_time_s: Array
+    """(k, i) time of that CPA (nan if none)."""
 
 
 def _readonly(*arrays: NDArray) -> tuple[NDArray, ...]:
@@ -95,10 +99,10 @@ def measure(pred: OwnPrediction, targets_north_m: Array, targets_east_m: Array, 
     ``speed_ref_mps`` is the floor of the relative speed in C (the autopilot's speed reference).
     """
     # CPA along each prediction and hazard C R of the relevant targets (compiled, planner.cpa)
-    cpa, tcpa, rel_n, rel_e, vn_c, ve_c, hazard, hazard_time = cpa_and_hazard(
+    cpa, tcpa, rel_n, rel_e, vn_c, ve_c, hazard, hazard_time, tail, tail_time = cpa_and_hazard(
         pred.north_m, pred.east_m, pred.velocity_north_mps, pred.velocity_east_mps, pred.time_s, targets_north_m,
         targets_east_m, targets_vn_mps, targets_ve_mps, safe_distance_m, relevant, params.k_coll,
-        params.p_exponent, params.q_exponent, float(speed_ref_mps))
+        params.p_exponent, params.q_exponent, float(speed_ref_mps), params.horizon_s)
     # passing geometry at CPA
     heading = np.where(np.hypot(vn_c, ve_c) > 0.1, np.arctan2(ve_c, vn_c), own_course_rad)
     beta = wrap_to_pi(np.arctan2(rel_e, rel_n) - heading)
@@ -134,16 +138,18 @@ def measure(pred: OwnPrediction, targets_north_m: Array, targets_east_m: Array, 
     sided = (np.abs(rel0) >= band)[None, :] & (np.abs(rel0) <= np.pi - band)[None, :]
     aspect_sided = (np.abs(asp0) >= band)[None, :] & (np.abs(asp0) <= np.pi - band)[None, :]
     transition = np.full(cpa.shape, NO_TRANSITION, dtype=np.int64)
-    transition = np.where((sit == enc.OVERTAKING) & sided & ((side > 0) != start_starboard), TRANSITION_SIDE_SWITCH,
-                          transition)
-    transition = np.where((sit == enc.OVERTAKEN) & aspect_sided & ((aspect_cpa >= 0.0) != start_aspect_starboard),
+    # overtaking or overtaken, on near-parallel courses: the side is that of the target's track the own ship is
+    # on (the target's view), which the own ship's heading swinging through a turn does not change
+    overtake = (sit == enc.OVERTAKING) | (sit == enc.OVERTAKEN)
+    transition = np.where(overtake & aspect_sided & ((aspect_cpa >= 0.0) != start_aspect_starboard),
                           TRANSITION_SIDE_SWITCH, transition)
     transition = np.where(give_way & start_starboard & (side > 0) & port_turn, TRANSITION_PORT_MOVE, transition)
     transition = np.where(head_on & ~start_starboard & sided & (side > 0), TRANSITION_PORT_TO_STARBOARD, transition)
     transition = np.where(close & ~colliding, transition, NO_TRANSITION)
     # standing on at 17(a)(i) is the rule: the give-way vessel's track, not the own ship, decides the side
     transition = np.where(keep & ~maneuvering[:, None], NO_TRANSITION, transition)
-    return Measures(*_readonly(cpa, tcpa, side, crosses_ahead, violation, transition, hazard, hazard_time))
+    return Measures(*_readonly(cpa, tcpa, side, crosses_ahead, violation, transition, hazard, hazard_time, tail,
+                               tail_time))
 
 
 def collision_cost(m: Measures) -> Array:

@@ -4,6 +4,11 @@ For candidate k and target i over the samples j of the cost grid: d²_kij = |p_i
 is the first sample of least d²; the hazard is max over j ≥ 1 with d_kij ≤ d_safe,i of
 C R = K_coll max(|v_k(t_j) − v_i|, U_floor)² · (d_safe,i² / max(d²_kij, 1 m²))^(q/2) / t_j^p (``cost`` names the terms),
 for the targets that ``counted`` selects; its time is the first sample of that maximum.
+
+Beyond the horizon (``tail_s`` > 0) both ships go on in straight lines with their last velocities for at most
+``tail_s``: when that brings them closer than any sample, the CPA is the closed-form one on that tail, and the
+tail hazard is C R at it (returned apart, so the planner decides which targets it counts for). A candidate
+that only postpones the closest approach past the horizon then no longer looks clear.
 """
 
 from __future__ import annotations
@@ -35,18 +40,20 @@ def _power(base: float, exponent: float) -> float:
 def cpa_and_hazard(own_north_m: Array, own_east_m: Array, own_vn_mps: Array, own_ve_mps: Array, time_s: Array,
                    targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
                    safe_distance_m: Array, counted: NDArray[np.bool_], k_coll: float, p_exponent: float,
-                   q_exponent: float, speed_floor_mps: float = 0.0) -> tuple[Array, Array, Array, Array, Array, Array,
-                                                                             Array, Array]:
+                   q_exponent: float, speed_floor_mps: float = 0.0,
+                   tail_s: float = 0.0) -> tuple[Array, Array, Array, Array, Array, Array, Array, Array, Array, Array]:
     """CPA and hazard of every candidate (k) × target (i), as (k, i) arrays.
 
     Returns the CPA distance (m) and time (s); target minus own position (north, east, m) and own velocity
-    (north, east, m/s) at the CPA; the hazard C·R (0 where none) and its time (s, nan where none). Own arrays
-    are (n_candidates, n_samples + 1), target positions (n_targets, n_samples + 1), the rest per target.
-    The relative speed in C is at least ``speed_floor_mps`` (a close pass while overtaking is no safer).
+    (north, east, m/s) at the CPA; the hazard C·R over the samples (0 where none) and its time (s, nan where
+    none); the tail hazard and its time (0 and nan without a tail). Own arrays are (n_candidates, n_samples + 1),
+    target positions (n_targets, n_samples + 1), the rest per target. The relative speed in C is at least
+    ``speed_floor_mps`` (a close pass while overtaking is no safer).
     """
     floor2 = speed_floor_mps * speed_floor_mps
     n_cand, n_targets, n_j = own_north_m.shape[0], targets_north_m.shape[0], time_s.shape[0]
-    out = np.zeros((8, n_cand, n_targets))
+    out = np.zeros((10, n_cand, n_targets))
+    last = n_j - 1
     d2 = np.empty(n_j)
     d2_bits = d2.view(np.int64)  # d² ≥ 0: its bit patterns order as the values do, and integer minima vectorise
     half_q = 0.5 * q_exponent
@@ -66,8 +73,24 @@ def cpa_and_hazard(own_north_m: Array, own_east_m: Array, own_vn_mps: Array, own
             out[0, k, i], out[1, k, i] = np.sqrt(d2[best]), time_s[best]
             out[2, k, i], out[3, k, i] = tn[best] - own_n[best], te[best] - own_e[best]
             out[4, k, i], out[5, k, i] = own_vn[best], own_ve[best]
-            out[7, k, i] = np.nan
+            out[7, k, i], out[9, k, i] = np.nan, np.nan
             safe2 = safe_distance_m[i] * safe_distance_m[i]
+            rn, re = tn[last] - own_n[last], te[last] - own_e[last]
+            wn, we = targets_vn_mps[i] - own_vn[last], targets_ve_mps[i] - own_ve[last]
+            w2, closing = wn * wn + we * we, -(rn * wn + re * we)
+            if tail_s > 0.0 and w2 > 0.0 and closing > 0.0:
+                t_tail = min(closing / w2, tail_s)
+                cn, ce = rn + wn * t_tail, re + we * t_tail
+                tail_d2 = cn * cn + ce * ce
+                if tail_d2 < d2[best]:
+                    out[0, k, i], out[1, k, i] = np.sqrt(tail_d2), time_s[last] + t_tail
+                    out[2, k, i], out[3, k, i] = cn, ce
+                    out[4, k, i], out[5, k, i] = own_vn[last], own_ve[last]
+                if counted[i] and tail_d2 <= safe2:
+                    ratio = safe2 / (tail_d2 if tail_d2 >= 1.0 else 1.0)
+                    value = k_coll * max(w2, floor2) * (_power(ratio, half_q)
+                                                        / _power(time_s[last] + t_tail, p_exponent))
+                    out[8, k, i], out[9, k, i] = value, time_s[last] + t_tail
             if not counted[i] or d2[best] > safe2:
                 continue
             top, top_j = 0.0, 0
@@ -81,4 +104,4 @@ def cpa_and_hazard(own_north_m: Array, own_east_m: Array, own_vn_mps: Array, own
                         top, top_j = value, j
             if top > 0.0:
                 out[6, k, i], out[7, k, i] = top, time_s[top_j]
-    return out[0], out[1], out[2], out[3], out[4], out[5], out[6], out[7]
+    return out[0], out[1], out[2], out[3], out[4], out[5], out[6], out[7], out[8], out[9]

@@ -87,7 +87,7 @@ class SbmpcParams:
     """Rule 8(b): a course alteration smaller than this (but not zero) pays ``switch_cost`` in course_change."""
     hold_s: float = 15.0
     """Within this time of the last change of maneuver, leaving the one in force costs ``recent_switch_cost``."""
-    recent_switch_cost: float = 10.0
+    recent_switch_cost: float = 50.0
     """The switching cost within ``hold_s`` of the last change (no alteration hard on the heels of another)."""
 
     def __post_init__(self) -> None:

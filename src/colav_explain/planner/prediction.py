@@ -2,9 +2,12 @@
 
 Each candidate (χ_ca, P) is simulated with the simulator's own vessel model and RK4 step at
 ``prediction_step_s``, the course command being χ_LOS(x) + χ_ca and the speed command P·U_ref. The
-offset is held until every relevant target is passed along that candidate's own prediction (range
-opening and outside d_safe,i); from then on the commands return to the autopilot's (χ_ca = 0, P = 1)
-and LOS brings the track back onto the route (Hagen et al. 2022). Positions are sampled on the cost grid
+offset is held until every relevant target is passed and clear along that candidate's own prediction: the
+range opening and outside d_safe,i, and resuming the autopilot's course χ_LOS at U_ref would not bring it back
+inside d_safe,i (straight-line CPA); from then on the commands return to the autopilot's (χ_ca = 0, P = 1)
+and LOS brings the track back onto the route (Hagen et al. 2022). The second condition matters when
+overtaking: alongside a slightly slower vessel the range opens while it is still ahead, and returning then
+crossed its bow. Positions are sampled on the cost grid
 (``sample_step_s``) by cubic Hermite interpolation between the integration nodes, which uses each node's
 position and velocity. The rollout is one compiled kernel (numba) looping over candidates; it calls the
 simulator's own one-ship kernels (``guide_kernel``, ``rk4_from_velocity``), so prediction and simulation share code.
@@ -78,8 +81,10 @@ def _rollout(north_m: float, east_m: float, course_rad: float, speed_mps: float,
             nodes[0, c], nodes[1, c], nodes[2, c], nodes[3, c] = north, east, vn, ve
             if c == n_nodes:
                 break
+            course_ref, active_leg = guide_kernel(route, north, east, active_leg)
             if held and n_targets > 0:
                 t = c * step_s
+                back_vn, back_ve = speed_ref_mps * np.cos(course_ref), speed_ref_mps * np.sin(course_ref)
                 passed = True
                 for i in range(n_targets):
                     pn = (targets_north_m[i] + targets_vn_mps[i] * t) - north
@@ -88,9 +93,16 @@ def _rollout(north_m: float, east_m: float, course_rad: float, speed_mps: float,
                     if not (opening > 0.0 and pn * pn + pe * pe > safe2[i]):
                         passed = False
                         break
+                    # resuming the route: the straight-line CPA from here must stay outside d_safe,i
+                    wn, we = targets_vn_mps[i] - back_vn, targets_ve_mps[i] - back_ve
+                    closing, w2 = -(pn * wn + pe * we), wn * wn + we * we
+                    if closing > 0.0 and w2 > 0.0:
+                        tc = closing / w2
+                        if (pn + wn * tc) ** 2 + (pe + we * tc) ** 2 <= safe2[i]:
+                            passed = False
+                            break
                 if passed:
                     held, return_time[k], offset, factor = False, t, 0.0, 1.0
-            course_ref, active_leg = guide_kernel(route, north, east, active_leg)
             north, east, course, speed = rk4_from_velocity(north, east, course, speed, vn, ve, course_ref + offset,
                                                            speed_ref_mps * factor, constants, step_s)
         for j in range(n_samples + 1):

@@ -44,6 +44,10 @@ class PlannerMemory:
     it does not go back to keeping course and speed because its own action opened the straight-line CPA."""
     changed_at_s: float = -math.inf
     """Time of the last change of the chosen offsets (the hold time of the switching cost runs from it)."""
+    in_play: tuple[str, ...] = ()
+    """Ids of the targets assessed or a hazard at the last plan: each stays in play (its hazard counted with the
+    tail beyond the horizon, the planner active) until it is passed, so that slowing down or turning away, which
+    moves the closest approach past the horizon, does not make it vanish and the planner fall back at once."""
 
 
 NOMINAL_MEMORY = PlannerMemory()
@@ -122,9 +126,7 @@ class PlanResult:
 
     def candidate_index(self, course_offset_rad: float, speed_factor: float) -> int | None:
         """Index of the candidate with these offsets (to 1e-9), or None."""
-        hit = np.flatnonzero((np.abs(self.course_offsets_rad - course_offset_rad) < 1e-9)
-                             & (np.abs(self.speed_factors - speed_factor) < 1e-9))
-        return int(hit[0]) if hit.size else None
+        return _find(self.course_offsets_rad, self.speed_factors, course_offset_rad, speed_factor)
 
 
 @lru_cache(maxsize=8)
@@ -133,6 +135,12 @@ def candidate_grid(params: SbmpcParams) -> tuple[Array, Array]:
     offsets = np.tile(np.asarray(params.course_offsets_rad, float), len(params.speed_factors))
     factors = np.repeat(np.asarray(params.speed_factors, float), len(params.course_offsets_rad))
     return readonly(offsets), readonly(factors)
+
+
+def _find(offsets: Array, factors: Array, course_offset_rad: float, speed_factor: float) -> int | None:
+    """Index of the candidate with these offsets (to 1e-9), or None."""
+    hit = np.flatnonzero((np.abs(offsets - course_offset_rad) < 1e-9) & (np.abs(factors - speed_factor) < 1e-9))
+    return int(hit[0]) if hit.size else None
 
 
 def _choose(total: Array, offsets: Array, factors: Array) -> int:
@@ -159,7 +167,7 @@ def _encounter(observation: Observation, params: SbmpcParams, contact: Array, sa
     own, tg = observation.own, observation.targets
     encounter = classify(own.north_m, own.east_m, own.course_rad, own.speed_mps, tg.north_m, tg.east_m,
                          tg.course_rad, tg.speed_mps, params)
-    passed = (encounter.tcpa_s <= 0.0) & (encounter.range_m > safe)
+    passed = _passed(encounter, safe)
     risk = (encounter.tcpa_s > 0.0) & (_entry_time_s(observation, encounter, safe + params.d_close_m
                                                      - params.d_safe_m) <= params.risk_time_s + enc.TIE_S)
     held = dict(memory.situations)
@@ -171,6 +179,19 @@ def _encounter(observation: Observation, params: SbmpcParams, contact: Array, sa
     situation.setflags(write=False)
     encounter = replace(encounter, situation=situation)
     return encounter, readonly(candidate & (situation != enc.NONE), bool)
+
+
+def _passed(encounter: Encounter, safe: Array) -> NDArray[np.bool_]:
+    """Targets passed and clear: the range opening beyond d_safe,i."""
+    return np.asarray((encounter.tcpa_s <= 0.0) & (encounter.range_m > safe), dtype=bool)
+
+
+def _held_in_play(observation: Observation, encounter: Encounter, safe: Array,
+                  memory: PlannerMemory) -> NDArray[np.bool_]:
+    """Targets in play at the last plan and not yet passed (``PlannerMemory.in_play``)."""
+    held = set(memory.in_play)
+    return readonly(np.array([tid in held for tid in observation.targets.ids], dtype=bool)
+                    & ~_passed(encounter, safe), bool)
 
 
 def _recent_change(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -> bool:
@@ -211,8 +232,9 @@ def is_active(observation: Observation, params: SbmpcParams, memory: PlannerMemo
     """
     memory = memory or NOMINAL_MEMORY
     contact, safe = _distances(observation, params)
-    assessed = _encounter(observation, params, contact, safe, memory)[1]
+    encounter, assessed = _encounter(observation, params, contact, safe, memory)
     return bool(assessed.any() or _recent_change(observation, memory, params)
+                or _held_in_play(observation, encounter, safe, memory).any()
                 or _may_come_close(observation, params, safe).any())
 
 
@@ -230,18 +252,35 @@ def _stand_on_stages(observation: Observation, encounter: Encounter, assessed: N
     return readonly(out, np.int64)
 
 
-def _stand_on_hazard(m: Measures, stage: NDArray[np.int64], nominal: int) -> Measures:
+def _with_tail(m: Measures, in_play: NDArray[np.bool_]) -> Measures:
+    """The hazard of every target in play, with its straight-line tail beyond the horizon where that is larger.
+
+    In play: COLREG-assessed, or inside d_safe,i within the horizon for some candidate. Whether a target is in
+    play (and the planner active) is still decided within the horizon; once it is, a candidate that merely
+    postpones the closest approach past the horizon is no longer clear (the tail of ``planner.cpa``).
+    """
+    tail = in_play[None, :] & (m.tail_hazard > m.hazard)
+    if not tail.any():
+        return m
+    hazard = np.where(tail, m.tail_hazard, m.hazard)
+    hazard_time = np.where(tail, m.tail_hazard_time_s, m.hazard_time_s)
+    hazard.setflags(write=False)
+    hazard_time.setflags(write=False)
+    return replace(m, hazard=hazard, hazard_time_s=hazard_time)
+
+
+def _stand_on_hazard(m: Measures, stage: NDArray[np.int64], keep_index: int) -> Measures:
     """Rule 17(a)(i): a stand-on target's hazard counts only where a candidate makes it worse than standing on.
 
     While the give-way vessel still has room to act, the straight-line prediction of the target (which
     assumes it will not act) is the give-way vessel's problem; the own ship answers only for the risk its
-    own maneuver adds: max(0, H_k,i − H_nominal,i).
+    own maneuver adds: max(0, H_k,i − H_keep,i), ``keep_index`` being the candidate that keeps course and speed.
     """
     keep = stage == enc.STAND_ON_KEEP
     if not keep.any():
         return m
-    worse = m.hazard - m.hazard[nominal][None, :]
-    worse = np.where(worse > 1e-9 * m.hazard[nominal][None, :], worse, 0.0)  # rounding of equal hazards is 0
+    worse = m.hazard - m.hazard[keep_index][None, :]
+    worse = np.where(worse > 1e-9 * m.hazard[keep_index][None, :], worse, 0.0)  # rounding of equal hazards is 0
     hazard = np.where(keep[None, :], worse, m.hazard)
     hazard_time = np.where(hazard > 0.0, m.hazard_time_s, np.nan)
     hazard.setflags(write=False)
@@ -258,8 +297,11 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     vn, ve = tg.velocity()
     offsets, factors = candidate_grid(params)
     nominal = int(np.flatnonzero((offsets == 0.0) & (factors == 1.0))[0])
-    # Rule 17(a)(i) "keep course and speed": follow the autopilot (the route and its speed), no offset
-    maneuvering = readonly((offsets != 0.0) | (factors != 1.0), bool)
+    # Rule 17(a)(i) "keep course and speed": hold the offsets in force (none: follow the autopilot, the route and
+    # its speed); a maneuver already under way for another target is kept, not dropped towards the give-way vessel
+    in_force_index = _find(offsets, factors, memory.course_offset_rad, memory.speed_factor)
+    keep = nominal if in_force_index is None else in_force_index
+    maneuvering = readonly((offsets != offsets[keep]) | (factors != factors[keep]), bool)
     course_ref, leg_array = guide(own.route, own.north_m, own.east_m, own.leg_index)
     leg = int(leg_array)
     everyone = readonly(np.ones(tg.count, dtype=bool), bool)
@@ -282,11 +324,13 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     give_way_duty = assessed & np.isin(encounter.situation, [enc.HEAD_ON, enc.OVERTAKING, enc.CROSSING_GIVE_WAY])
     acting = bool(give_way_duty.any() or (stage > enc.STAND_ON_KEEP).any())
     cost_stage = readonly(np.where(acting & (stage == enc.STAND_ON_KEEP), enc.STAND_ON_NONE, stage), np.int64)
+    held_in_play = _held_in_play(observation, encounter, safe, memory)
     pred, tn, te, m = evaluate(assessed)
-    hazards = (m.hazard > 0.0).any(axis=0)
+    hazards = (m.hazard > 0.0).any(axis=0) | held_in_play
     if (hazards & ~assessed).any():  # hazard-only targets also hold the maneuver until they are passed
         pred, tn, te, m = evaluate(readonly(assessed | hazards, bool))
-    m = _stand_on_hazard(m, cost_stage, nominal)
+    in_play = readonly(assessed | (m.hazard > 0.0).any(axis=0) | held_in_play, bool)
+    m = _stand_on_hazard(_with_tail(m, in_play), cost_stage, keep)
     hazard_only = readonly(~assessed & (m.hazard > 0.0).any(axis=0), bool)
     recent = _recent_change(observation, memory, params)
     active = bool(assessed.any() or hazard_only.any() or recent)
@@ -316,7 +360,8 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
                         if a and s > enc.STAND_ON_KEEP)
     changed = offsets[chosen] != memory_in.course_offset_rad or factors[chosen] != memory_in.speed_factor
     memory_out = PlannerMemory(float(offsets[chosen]), float(factors[chosen]), held, held_stages,
-                               observation.time_s if changed else memory_in.changed_at_s)
+                               observation.time_s if changed else memory_in.changed_at_s,
+                               tuple(tid for tid, a, h in zip(tg.ids, assessed, hazard_only, strict=True) if a or h))
     return PlanResult(
         observation=observation, params=params, active=active, assessed=assessed, hazard_only=hazard_only,
         stand_on_stage=stage,
