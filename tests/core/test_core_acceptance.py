@@ -21,12 +21,6 @@ from colav_explain.scenario import library
 from colav_explain.seamanship import run_figures
 
 IDS = library.list_ids()
-QUICK_CHANGE_KNOWN = {
-    "imazu-16": "a change less than 15 s after the previous one (issue 7 criterion not yet met)",
-    "trial-4-crossing-give-way-and-stand-on": "back to the route at 220 s (the stand-on TS2 at 17(a)(i) forbids "
-                                              "the offset), then 17(b) 5 s later (issue 7 criterion not yet met)",
-}
-"""Library cases that still change maneuver within 15 s of the previous change: a known, reported defect."""
 
 
 def test_library_is_not_empty():
@@ -53,10 +47,7 @@ def test_seamanship(run_by_id, scenario_id):
             assert t.passed_port_to_port, f"{scenario_id} {t.target_id}: head-on passed starboard to starboard"
     # Rule 17(c): never to port for a port-side crosser; Rules 8 and 16: no change hard on the heels of another
     assert f.port_turns_for_port_crosser == 0
-    if scenario_id in QUICK_CHANGE_KNOWN:
-        assert f.quick_changes > 0  # still the known defect; when fixed, move the case back to the rule below
-    else:
-        assert f.quick_changes == 0
+    assert f.quick_changes == 0
     first = next(p for p in run.plans if p.assessed.any())
     sits = set(first.encounter.situation[first.assessed].tolist())
     roles = {enc.ROLES[int(s)] for s in sits}

@@ -252,14 +252,14 @@ def _stand_on_stages(observation: Observation, encounter: Encounter, assessed: N
     return readonly(out, np.int64)
 
 
-def _with_tail(m: Measures, in_play: NDArray[np.bool_]) -> Measures:
-    """The hazard of every target in play, with its straight-line tail beyond the horizon where that is larger.
+def _with_tail(m: Measures, counted: NDArray[np.bool_]) -> Measures:
+    """The hazard of the ``counted`` targets, with the straight-line tail beyond the horizon where that is larger.
 
-    In play: COLREG-assessed, or inside d_safe,i within the horizon for some candidate. Whether a target is in
-    play (and the planner active) is still decided within the horizon; once it is, a candidate that merely
-    postpones the closest approach past the horizon is no longer clear (the tail of ``planner.cpa``).
+    The planner counts every target's tail once some target is in play (COLREG-assessed, inside d_safe,i within
+    the horizon for some candidate, or held in play): whether it acts is still decided within the horizon, but
+    a candidate that merely postpones a closest approach past the horizon is no longer clear (``planner.cpa``).
     """
-    tail = in_play[None, :] & (m.tail_hazard > m.hazard)
+    tail = counted[None, :] & (m.tail_hazard > m.hazard)
     if not tail.any():
         return m
     hazard = np.where(tail, m.tail_hazard, m.hazard)
@@ -329,8 +329,9 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     hazards = (m.hazard > 0.0).any(axis=0) | held_in_play
     if (hazards & ~assessed).any():  # hazard-only targets also hold the maneuver until they are passed
         pred, tn, te, m = evaluate(readonly(assessed | hazards, bool))
-    in_play = readonly(assessed | (m.hazard > 0.0).any(axis=0) | held_in_play, bool)
-    m = _stand_on_hazard(_with_tail(m, in_play), cost_stage, keep)
+    in_play = assessed | (m.hazard > 0.0).any(axis=0) | held_in_play
+    # once the planner acts, it weighs every target's whole passing, the tail included
+    m = _stand_on_hazard(_with_tail(m, readonly(np.full(tg.count, bool(in_play.any())), bool)), cost_stage, keep)
     hazard_only = readonly(~assessed & (m.hazard > 0.0).any(axis=0), bool)
     recent = _recent_change(observation, memory, params)
     active = bool(assessed.any() or hazard_only.any() or recent)
