@@ -154,7 +154,7 @@ def _stand_on(run: RunRecord) -> bool | None:
     if not sits or not sits <= {enc.CROSSING_STAND_ON, enc.OVERTAKEN}:
         return None
     for p in run.plans:
-        stages = p.stand_on_stage[p.assessed]
+        stages = p.stand_on_stage[p.assessed | p.hazard_only]  # a hazard-only target is not stood on for
         kept = (p.chosen_course_offset_rad, p.chosen_speed_factor) == (p.memory_in.course_offset_rad,
                                                                        p.memory_in.speed_factor)
         if stages.size and (stages == enc.STAND_ON_KEEP).all() and not kept:

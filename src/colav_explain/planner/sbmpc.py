@@ -306,7 +306,7 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     leg = int(leg_array)
     everyone = readonly(np.ones(tg.count, dtype=bool), bool)
 
-    def evaluate(answered: NDArray[np.bool_]) -> tuple[OwnPrediction, Array, Array, Measures]:
+    def predict(answered: NDArray[np.bool_]) -> tuple[OwnPrediction, Array, Array]:
         # the offset is held until the answered targets are passed along each candidate's prediction
         pred = predict_own(own.north_m, own.east_m, own.course_rad, own.speed_mps, leg, own.route, own.model,
                            offsets, factors, tg.north_m[answered], tg.east_m[answered], vn[answered],
@@ -314,24 +314,37 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
         tn, te = predict_targets(tg.north_m, tg.east_m, vn, ve, pred.time_s)
         tn.setflags(write=False)
         te.setflags(write=False)
-        m = costs.measure(pred, tn, te, vn, ve, tg.course_rad, safe, contact, everyone, encounter, own.course_rad,
-                          offsets, params, assessed, cost_stage, maneuvering, own.route.speed_mps)
-        return pred, tn, te, m
+        return pred, tn, te
+
+    def measured(cost_stage: NDArray[np.int64]) -> Measures:
+        return costs.measure(pred, tn, te, vn, ve, tg.course_rad, safe, contact, everyone, encounter, own.course_rad,
+                             offsets, params, assessed, cost_stage, maneuvering, own.route.speed_mps)
+
+    def with_tails(m: Measures, cost_stage: NDArray[np.int64]) -> Measures:
+        # once the planner acts, it weighs every target's whole passing, the tail included
+        in_play = assessed | (m.hazard > 0.0).any(axis=0) | held_in_play
+        return _stand_on_hazard(_with_tail(m, readonly(np.full(tg.count, bool(in_play.any())), bool)), cost_stage,
+                                keep)
 
     # Rule 17(a)(i) binds only while the own ship is stand-on to every target it answers: a give-way duty to
-    # another assessed target, or a stand-on target past 17(a)(i), means it acts anyway (it still must not turn
-    # to port for a port-side vessel, Rule 17(c)); then every target's full hazard counts
+    # another assessed target, a stand-on target past 17(a)(i), or a hazard from another target that keeping
+    # course and speed runs into means it acts anyway (it still must not turn to port for a port-side vessel,
+    # Rule 17(c)); then every target's full hazard counts
     give_way_duty = assessed & np.isin(encounter.situation, [enc.HEAD_ON, enc.OVERTAKING, enc.CROSSING_GIVE_WAY])
     acting = bool(give_way_duty.any() or (stage > enc.STAND_ON_KEEP).any())
     cost_stage = readonly(np.where(acting & (stage == enc.STAND_ON_KEEP), enc.STAND_ON_NONE, stage), np.int64)
     held_in_play = _held_in_play(observation, encounter, safe, memory)
-    pred, tn, te, m = evaluate(assessed)
+    pred, tn, te = predict(assessed)
+    m = measured(cost_stage)
     hazards = (m.hazard > 0.0).any(axis=0) | held_in_play
     if (hazards & ~assessed).any():  # hazard-only targets also hold the maneuver until they are passed
-        pred, tn, te, m = evaluate(readonly(assessed | hazards, bool))
-    in_play = assessed | (m.hazard > 0.0).any(axis=0) | held_in_play
-    # once the planner acts, it weighs every target's whole passing, the tail included
-    m = _stand_on_hazard(_with_tail(m, readonly(np.full(tg.count, bool(in_play.any())), bool)), cost_stage, keep)
+        pred, tn, te = predict(readonly(assessed | hazards, bool))
+        m = measured(cost_stage)
+    m = with_tails(m, cost_stage)
+    kept_into = (m.hazard[keep] > 0.0) & (cost_stage != enc.STAND_ON_KEEP)
+    if not acting and (cost_stage == enc.STAND_ON_KEEP).any() and kept_into.any():
+        cost_stage = readonly(np.where(stage == enc.STAND_ON_KEEP, enc.STAND_ON_NONE, stage), np.int64)
+        m = with_tails(measured(cost_stage), cost_stage)
     hazard_only = readonly(~assessed & (m.hazard > 0.0).any(axis=0), bool)
     recent = _recent_change(observation, memory, params)
     active = bool(assessed.any() or hazard_only.any() or recent)
