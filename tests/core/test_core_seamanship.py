@@ -37,8 +37,6 @@ def test_no_collision_no_hull_overlap_and_seventy_percent_clearance(summary):
     assert summary.worst_ratio >= 0.70, "\n".join(summary.lines())
 
 
-@pytest.mark.xfail(strict=True, reason="issue 7 criterion not met yet: 96.6 % of encounters reach the required "
-                                       "clearance (ferry overtaking passes at 75-80 % of 400 m)")
 def test_clearance_reaches_the_safety_distance_in_99_percent(summary):
     assert summary.clear_share >= 0.99, "\n".join(summary.lines())
 
@@ -53,8 +51,6 @@ def test_colreg_roles(summary):
     assert n > 0 and good == n, "\n".join(summary.lines())  # Rule 14
 
 
-@pytest.mark.xfail(strict=True, reason="issue 7 criterion not met yet: 84.5 % of encounters with <= 3 changes, "
-                                       "4 of 42 runs with a change within 15 s of the previous")
 def test_one_substantial_action_no_zig_zag(summary):
     good, n = summary.few_changes
     assert good >= 0.95 * n, "\n".join(summary.lines())

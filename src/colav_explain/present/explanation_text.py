@@ -11,6 +11,7 @@ from colav_explain.explain.api import Decision, Explanation, Foil, Unavailable
 from colav_explain.explain.contrast import Contrast, CpaTradeOff, TermContrast
 from colav_explain.explain.timing import Timing
 from colav_explain.explain.views import Candidate, RuleBreak, TargetPass, TargetSituation
+from colav_explain.planner.params import SbmpcParams
 from colav_explain.present import words as w
 from colav_explain.units import KNOT_MPS
 
@@ -82,10 +83,14 @@ def _pass(p: TargetPass, with_time: bool = True) -> str:
     return f"{who} at {w.distance(p.cpa_m)}{when}{inside}"
 
 
-def _situation_line(s: TargetSituation, assess_range_m: float) -> str:
+def _situation_line(s: TargetSituation, params: SbmpcParams) -> str:
     if not s.assessed:
-        beyond = s.range_m >= assess_range_m and not s.opening
-        why = f"beyond the planner's {w.distance(assess_range_m)} range" if beyond else "passed"
+        if s.opening:
+            why = "passed"
+        elif s.range_m >= params.d_init_m:
+            why = f"beyond the planner's {w.distance(params.d_init_m)} range"
+        else:  # Rule 7: assessed once its straight-line track comes close within the risk time
+            why = f"no risk of collision yet: assessed {w.seconds(params.risk_time_s)} before it comes close"
         head = f"{s.target_id}: not yet assessed ({why})"
     else:
         role = w.WORDS["roles"][s.role] if s.situation != "head-on" else ""  # in a head-on both give way
@@ -279,7 +284,7 @@ def explanation_text(e: Explanation) -> str:
     if e.question is not None:
         lines += [f"Q: {e.question}", f"(understood as: {e.interpreted_as})"]
     lines.append(_headline(e))
-    lines += [_situation_line(s, e.plan.params.d_init_m) for s in e.situations]
+    lines += [_situation_line(s, e.plan.params) for s in e.situations]
     lines += _prediction(e)
     lines += [f"  {timing_text(e, t)}" for t in e.timings]
     for f in e.foils:
