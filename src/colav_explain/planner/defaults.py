@@ -6,9 +6,9 @@ planned speed U, course time constant T_χ and turn-rate limit r_max:
 - t_90 = (π/2) / r_max + T_χ, the time to complete a 90° alteration;
 - d_safe = max(150 m, 4 L): Fujii and Tanaka's (1971) open-sea domain reaches 4 L ahead of a ship; 150 m is
   the floor tuned for the 8 m Telemetron at 8 m/s;
-- Rule 17(b) (must act): TCPA ≤ max(45 s, t_90 + d_safe / U), the time the own ship needs to turn away and open
-  d_safe on its own;
-- Rule 17(a)(ii) (may act): TCPA ≤ 17(b) point + max(45 s, t_90), one more alteration's time;
+- Rule 17(b) (must act): the target enters d_safe,i within max(45 s, t_90 + d_safe / U), the time the own ship
+  needs to turn away and open d_safe on its own;
+- Rule 17(a)(ii) (may act): that time ≤ 17(b) point + max(45 s, t_90), one more alteration's time;
 - horizon T = 2 (17(a)(ii) point + max(60 s, t_90)): a give-way vessel has at least the second term to act
   before the stand-on own ship may, and the prediction covers the passing and the return to the route;
   600 cost samples; RK4 step 5 s for T_χ ≤ 5 s, else 10 s (stable for T_χ);

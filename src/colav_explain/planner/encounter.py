@@ -80,21 +80,22 @@ def classify(own_north_m: float, own_east_m: float, own_course_rad: float, own_s
     return Encounter(situation, rng, brg, rel, aspect, cpa, tcpa)
 
 
-def stand_on_stage(situation: NDArray[np.int64], cpa_m: NDArray[np.float64], tcpa_s: NDArray[np.float64],
+def stand_on_stage(situation: NDArray[np.int64], cpa_m: NDArray[np.float64], entry_s: NDArray[np.float64],
                    safe_distance_m: NDArray[np.float64], params: SbmpcParams) -> NDArray[np.int64]:
     """Rule 17 stage per target for a stand-on own ship (crossing stand-on or overtaken).
 
-    From the straight-line CPA/TCPA: while the CPA is clear of d_safe,i, or TCPA exceeds
-    ``stand_on_may_act_tcpa_s``, keep course and speed (17(a)(i)); once the give-way vessel has not acted by
-    then, the own ship may act alone (17(a)(ii)); below ``stand_on_must_act_tcpa_s`` it must act (17(b)).
+    From the straight-line track: while its CPA is clear of d_safe,i, or it enters d_safe,i later than
+    ``stand_on_may_act_tcpa_s`` from now (``entry_s``), keep course and speed (17(a)(i)); once the give-way vessel
+    has not acted by then, the own ship may act alone (17(a)(ii)); below ``stand_on_must_act_tcpa_s`` it must act
+    (17(b)). (The parameter names keep "tcpa" from the scenario format; the time is to the entry into d_safe,i.)
     """
     stand_on = (situation == CROSSING_STAND_ON) | (situation == OVERTAKEN)
     risk = cpa_m < safe_distance_m
     stage = np.where(stand_on, STAND_ON_KEEP, STAND_ON_NONE)
     # thresholds compared with a 1 µs margin: a designed geometry often puts the TCPA exactly on them, and the
     # decision must not depend on rounding (the same in every frame)
-    stage = np.where(stand_on & risk & (tcpa_s <= params.stand_on_may_act_tcpa_s + TIE_S), STAND_ON_MAY_ACT, stage)
-    stage = np.where(stand_on & risk & (tcpa_s <= params.stand_on_must_act_tcpa_s + TIE_S), STAND_ON_MUST_ACT, stage)
+    stage = np.where(stand_on & risk & (entry_s <= params.stand_on_may_act_tcpa_s + TIE_S), STAND_ON_MAY_ACT, stage)
+    stage = np.where(stand_on & risk & (entry_s <= params.stand_on_must_act_tcpa_s + TIE_S), STAND_ON_MUST_ACT, stage)
     out = stage.astype(np.int64)
     out.setflags(write=False)
     return out

@@ -240,12 +240,13 @@ def is_active(observation: Observation, params: SbmpcParams, memory: PlannerMemo
 
 def _stand_on_stages(observation: Observation, encounter: Encounter, assessed: NDArray[np.bool_], safe: Array,
                      memory: PlannerMemory, params: SbmpcParams) -> NDArray[np.int64]:
-    """Rule 17 stage per target, never going back from 17(a)(ii)/(b) once reached (held in memory)."""
-    # a bigger target needs a larger clearance: its action points come earlier by the extra clearance / U
-    extra_m = np.maximum(params.target_domain_lengths * observation.targets.length_m - params.d_safe_m, 0.0)
-    extra_s = extra_m / max(observation.own.route.speed_mps, 1.0)
-    stage = stand_on_stage(np.where(assessed, encounter.situation, 0), encounter.cpa_m, encounter.tcpa_s - extra_s,
-                           safe, params)
+    """Rule 17 stage per target, never going back from 17(a)(ii)/(b) once reached (held in memory).
+
+    The action points are times before the straight-line track enters d_safe,i (not before the CPA): a slow
+    overtaker, or a big target with a large domain, is inside the own ship's safety distance long before its CPA.
+    """
+    entry_s = _entry_time_s(observation, encounter, safe)
+    stage = stand_on_stage(np.where(assessed, encounter.situation, 0), encounter.cpa_m, entry_s, safe, params)
     held = dict(memory.stand_on)
     before = np.array([held.get(tid, 0) for tid in observation.targets.ids], dtype=np.int64)
     out = np.where(stage != enc.STAND_ON_NONE, np.maximum(stage, before), stage)
