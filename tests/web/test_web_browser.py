@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import io
 import json
+import re
 import sqlite3
 from pathlib import Path
 from typing import Any
@@ -61,7 +62,7 @@ def test_playback_transport_and_keyboard(open_page: Any) -> None:
     page.click(tid("play"))
     page.clock.run_for(1000)
     s = xai(page)
-    assert s["playing"] and s["rate"] == 16 and 10.0 <= s["time"] <= 20.0, s["time"]
+    assert s["playing"] and s["rate"] == 16 and 10.0 <= s["time"] <= 20.0 + 1e-9, s["time"]  # 16 s of fake clock
     key(page, "Space")
     paused = xai(page)
     assert not paused["playing"]
@@ -268,8 +269,8 @@ def test_upload_shows_validation_errors_with_key_paths(open_page: Any, cli: Any,
     page = open_page()
     source = (REPO / "scenarios" / f"{TRIAL_1}.yaml").read_text(encoding="utf-8")
     bad = tmp_path / "broken-trial.yaml"
-    bad.write_text(source.replace(f"id: {TRIAL_1}", "id: broken-trial").replace("duration_s: 400", "duration_s: -5")
-                   .replace("time_step_s: 0.5", "time_step_s: 0.5\nweather: calm"), encoding="utf-8")
+    broken = re.sub(r"(?m)^duration_s: .*$", "duration_s: -5", source.replace(f"id: {TRIAL_1}", "id: broken-trial"))
+    bad.write_text(broken.replace("time_step_s: 0.5", "time_step_s: 0.5\nweather: calm"), encoding="utf-8")
     page.set_input_files(tid("upload-input"), str(bad))
     page.locator(tid("upload-problems")).wait_for(state="visible")
     shown = [li.strip() for li in page.locator(f"{tid('upload-problems-list')} li").all_inner_texts()]
