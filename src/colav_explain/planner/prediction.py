@@ -20,7 +20,7 @@ from numba import njit
 from numpy.typing import NDArray
 
 from colav_explain.planner.params import SbmpcParams
-from colav_explain.sim.guidance import RouteArrays, RouteGeometry, guide_kernel
+from colav_explain.sim.guidance import RouteGeometry, guide_kernel
 from colav_explain.sim.vessel_models import VesselModel, model_constants, rk4_from_velocity
 
 Array = NDArray[np.float64]
@@ -47,7 +47,7 @@ def node_count(step_s: float, sample_s: float, n_samples: int) -> int:
 
 @njit(cache=True)
 def _rollout(north_m: float, east_m: float, course_rad: float, speed_mps: float, leg: int,
-             route: RouteArrays, speed_ref_mps: float,
+             legs: Array, lookahead_m: float, acceptance_radius_m: float, speed_ref_mps: float,
              constants: tuple[float, float, float, float, float], course_offsets_rad: Array, speed_factors: Array,
              targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
              safe_distance_m: Array, step_s: float, sample_s: float, n_nodes: int,
@@ -55,17 +55,21 @@ def _rollout(north_m: float, east_m: float, course_rad: float, speed_mps: float,
     """Positions and velocities (n_candidates, n_samples + 1) and return times; see :func:`predict_own`."""
     n_cand, n_targets = course_offsets_rad.shape[0], targets_north_m.shape[0]
     safe2 = safe_distance_m * safe_distance_m
-    # cubic Hermite basis of every sample on its node interval [idx, idx + 1]
-    idx = np.empty(n_samples + 1, dtype=np.int64)
-    basis = np.empty((5, n_samples + 1))
+    # cubic Hermite basis of every sample on its node interval [idx, idx + 1]; the samples of interval c are
+    # first[c] <= j < first[c + 1] (contiguous: the sampling loop below vectorises)
+    basis = np.empty((6, n_samples + 1))
+    first = np.zeros(n_nodes + 1, dtype=np.int64)
     last_interval = max(n_nodes - 1, 0)
     for j in range(n_samples + 1):
         t = j * sample_s
-        idx[j] = min(int(t / step_s), last_interval)
-        s = t / step_s - idx[j]
+        idx = min(int(t / step_s), last_interval)
+        s = t / step_s - idx
         s2, s3 = s * s, s * s * s
         basis[0, j], basis[1, j] = 2 * s3 - 3 * s2 + 1, (s3 - 2 * s2 + s) * step_s
-        basis[2, j], basis[3, j], basis[4, j] = -2 * s3 + 3 * s2, (s3 - s2) * step_s, s
+        basis[2, j], basis[3, j], basis[4, j], basis[5, j] = -2 * s3 + 3 * s2, (s3 - s2) * step_s, s, 1.0 - s
+        first[idx + 1] += 1
+    for c in range(n_nodes):
+        first[c + 1] += first[c]
     nodes = np.empty((4, n_nodes + 1))
     out = np.empty((4, n_cand, n_samples + 1))
     return_time = np.full(n_cand, np.inf)
@@ -90,16 +94,18 @@ def _rollout(north_m: float, east_m: float, course_rad: float, speed_mps: float,
                         break
                 if passed:
                     held, return_time[k], offset, factor = False, t, 0.0, 1.0
-            course_ref, active_leg = guide_kernel(route, north, east, active_leg)
+            course_ref, active_leg = guide_kernel(legs, lookahead_m, acceptance_radius_m, north, east, active_leg)
             north, east, course, speed = rk4_from_velocity(north, east, course, speed, vn, ve, course_ref + offset,
                                                            speed_ref_mps * factor, constants, step_s)
-        for j in range(n_samples + 1):
-            a, b = idx[j], idx[j] + 1
-            h00, h10, h01, h11, w = basis[0, j], basis[1, j], basis[2, j], basis[3, j], basis[4, j]
-            out[0, k, j] = h00 * nodes[0, a] + h10 * nodes[2, a] + h01 * nodes[0, b] + h11 * nodes[2, b]
-            out[1, k, j] = h00 * nodes[1, a] + h10 * nodes[3, a] + h01 * nodes[1, b] + h11 * nodes[3, b]
-            out[2, k, j] = (1.0 - w) * nodes[2, a] + w * nodes[2, b]
-            out[3, k, j] = (1.0 - w) * nodes[3, a] + w * nodes[3, b]
+        for a in range(last_interval + 1):
+            n_a, e_a, vn_a, ve_a = nodes[0, a], nodes[1, a], nodes[2, a], nodes[3, a]
+            n_b, e_b, vn_b, ve_b = nodes[0, a + 1], nodes[1, a + 1], nodes[2, a + 1], nodes[3, a + 1]
+            for j in range(first[a], first[a + 1]):
+                h00, h10, h01, h11, w, w0 = basis[0, j], basis[1, j], basis[2, j], basis[3, j], basis[4, j], basis[5, j]
+                out[0, k, j] = h00 * n_a + h10 * vn_a + h01 * n_b + h11 * vn_b
+                out[1, k, j] = h00 * e_a + h10 * ve_a + h01 * e_b + h11 * ve_b
+                out[2, k, j] = w0 * vn_a + w * vn_b
+                out[3, k, j] = w0 * ve_a + w * ve_b
     return out[0], out[1], out[2], out[3], return_time
 
 
@@ -114,7 +120,7 @@ def predict_own(north_m: float, east_m: float, course_rad: float, speed_mps: flo
         return np.ascontiguousarray(a, dtype=np.float64)
 
     pos_n, pos_e, vel_n, vel_e, return_time = _rollout(
-        float(north_m), float(east_m), float(course_rad), float(speed_mps), int(leg), route.kernel_args(),
+        float(north_m), float(east_m), float(course_rad), float(speed_mps), int(leg), *route.kernel_args(),
         float(route.speed_mps), model_constants(model), f64(course_offsets_rad), f64(speed_factors),
         f64(targets_north_m), f64(targets_east_m), f64(targets_vn_mps), f64(targets_ve_mps), f64(safe_distance_m),
         float(h), float(params.sample_step_s), n_nodes, int(params.n_samples))

@@ -18,22 +18,19 @@ from numba import njit
 from numpy.typing import NDArray
 
 Array = NDArray[np.float64]
-RouteArrays = tuple[Array, Array, Array, Array, Array, Array, float, float]
-"""A route as the kernels take it (:meth:`RouteGeometry.kernel_args`)."""
+RouteArrays = tuple[Array, float, float]
+"""A route as the kernels take it (:meth:`RouteGeometry.kernel_args`): the (n_legs, 6) leg table, Δ and R_a."""
+START_N, START_E, ANGLE, LENGTH, COS, SIN = range(6)
+"""Columns of the leg table :attr:`RouteGeometry.legs`."""
 
 
 @dataclass(frozen=True, slots=True, eq=False)
 class RouteGeometry:
     """Precomputed leg geometry of a route (read-only arrays, one entry per leg)."""
 
-    start_north_m: Array
-    start_east_m: Array
-    angle_rad: Array
-    length_m: Array
-    cos_angle: Array
-    """cos α of each leg (computed once, for the kernels)."""
-    sin_angle: Array
-    """sin α of each leg."""
+    legs: Array
+    """(n_legs, 6) leg table, one row per leg: start N, start E (m), α (rad), length (m), cos α, sin α (the
+    layout the compiled kernels read; one array, so that a kernel call passes one reference)."""
     speed_mps: float
     lookahead_m: float
     acceptance_radius_m: float
@@ -45,77 +42,94 @@ class RouteGeometry:
         wp = np.asarray(waypoints_m, dtype=float)
         d = np.diff(wp, axis=0)
         angle = np.arctan2(d[:, 1], d[:, 0])
-        arrays = (wp[:-1, 0].copy(), wp[:-1, 1].copy(), angle, np.hypot(d[:, 0], d[:, 1]), np.cos(angle), np.sin(angle))
-        for a in arrays:
-            a.setflags(write=False)
-        return RouteGeometry(*arrays, speed_mps=speed_mps, lookahead_m=lookahead_m,
+        legs = np.ascontiguousarray(np.stack((wp[:-1, 0], wp[:-1, 1], angle, np.hypot(d[:, 0], d[:, 1]),
+                                              np.cos(angle), np.sin(angle)), axis=1))
+        legs.setflags(write=False)
+        return RouteGeometry(legs, speed_mps=speed_mps, lookahead_m=lookahead_m,
                              acceptance_radius_m=acceptance_radius_m)
 
     def kernel_args(self) -> RouteArrays:
-        """The route as the compiled kernels take it: (start N, start E, α, length, cos α, sin α, Δ, R_a)."""
-        return (self.start_north_m, self.start_east_m, self.angle_rad, self.length_m, self.cos_angle, self.sin_angle,
-                float(self.lookahead_m), float(self.acceptance_radius_m))
+        """The route as the compiled kernels take it: (leg table, Δ, R_a)."""
+        return self.legs, float(self.lookahead_m), float(self.acceptance_radius_m)
+
+    @property
+    def start_north_m(self) -> Array:
+        """North of each leg's start waypoint (m)."""
+        return self.legs[:, START_N]
+
+    @property
+    def start_east_m(self) -> Array:
+        """East of each leg's start waypoint (m)."""
+        return self.legs[:, START_E]
+
+    @property
+    def angle_rad(self) -> Array:
+        """Leg angle α (rad)."""
+        return self.legs[:, ANGLE]
+
+    @property
+    def length_m(self) -> Array:
+        """Leg length (m)."""
+        return self.legs[:, LENGTH]
 
     @property
     def n_legs(self) -> int:
         """Number of legs (waypoints − 1)."""
-        return int(self.angle_rad.shape[0])
+        return int(self.legs.shape[0])
 
 
-@njit(cache=True)
-def leg_kernel(start_north_m: Array, start_east_m: Array, cos_angle: Array, sin_angle: Array, leg: int,
-               north_m: float, east_m: float) -> tuple[float, float]:
+# The one-ship kernels are inlined into their callers (numba ``inline="always"``): a call that passes an array
+# costs reference counting, which at ~10⁴ calls per plan outweighed the arithmetic.
+@njit(cache=True, inline="always")
+def leg_kernel(legs: Array, leg: int, north_m: float, east_m: float) -> tuple[float, float]:
     """Along-track distance and cross-track error (m) of one ship on leg ``leg``."""
-    dn, de = north_m - start_north_m[leg], east_m - start_east_m[leg]
-    ca, sa = cos_angle[leg], sin_angle[leg]
+    dn, de = north_m - legs[leg, START_N], east_m - legs[leg, START_E]
+    ca, sa = legs[leg, COS], legs[leg, SIN]
     return dn * ca + de * sa, -dn * sa + de * ca
 
 
-@njit(cache=True)
-def los_kernel(route: RouteArrays, north_m: float, east_m: float, leg: int) -> float:
+@njit(cache=True, inline="always")
+def los_kernel(legs: Array, lookahead_m: float, north_m: float, east_m: float, leg: int) -> float:
     """LOS course reference χ_d = α + atan(−e / Δ) (rad) of one ship on leg ``leg``."""
-    start_north_m, start_east_m, angle_rad, _, cos_angle, sin_angle, lookahead_m, _ = route
-    _, cross = leg_kernel(start_north_m, start_east_m, cos_angle, sin_angle, leg, north_m, east_m)
-    return angle_rad[leg] - np.arctan(cross / lookahead_m)
+    _, cross = leg_kernel(legs, leg, north_m, east_m)
+    return legs[leg, ANGLE] - np.arctan(cross / lookahead_m)
 
 
-@njit(cache=True)
-def guide_kernel(route: RouteArrays, north_m: float, east_m: float, leg: int) -> tuple[float, int]:
-    """LOS course reference (rad) and active leg of one ship; ``route`` from :meth:`RouteGeometry.kernel_args`."""
-    start_north_m, start_east_m, _, length_m, cos_angle, sin_angle, _, acceptance_radius_m = route
-    while leg < length_m.shape[0] - 1:
-        along, _ = leg_kernel(start_north_m, start_east_m, cos_angle, sin_angle, leg, north_m, east_m)
-        if not along >= length_m[leg] - acceptance_radius_m:
+@njit(cache=True, inline="always")
+def guide_kernel(legs: Array, lookahead_m: float, acceptance_radius_m: float, north_m: float, east_m: float,
+                 leg: int) -> tuple[float, int]:
+    """LOS course reference (rad) and active leg of one ship; the route from :meth:`RouteGeometry.kernel_args`."""
+    while leg < legs.shape[0] - 1:
+        along, _ = leg_kernel(legs, leg, north_m, east_m)
+        if not along >= legs[leg, LENGTH] - acceptance_radius_m:
             break
         leg += 1
-    return los_kernel(route, north_m, east_m, leg), leg
+    return los_kernel(legs, lookahead_m, north_m, east_m, leg), leg
 
 
 @njit(cache=True)
-def _legs_many(route: RouteArrays, north_m: Array, east_m: Array, leg: NDArray[np.int64]) -> tuple[Array, Array]:
-    start_north_m, start_east_m, _, _, cos_angle, sin_angle, _, _ = route
+def _legs_many(legs: Array, north_m: Array, east_m: Array, leg: NDArray[np.int64]) -> tuple[Array, Array]:
     along, cross = np.empty(north_m.shape[0]), np.empty(north_m.shape[0])
     for k in range(north_m.shape[0]):
-        along[k], cross[k] = leg_kernel(start_north_m, start_east_m, cos_angle, sin_angle, leg[k], north_m[k],
-                                        east_m[k])
+        along[k], cross[k] = leg_kernel(legs, leg[k], north_m[k], east_m[k])
     return along, cross
 
 
 @njit(cache=True)
-def _los_many(route: RouteArrays, north_m: Array, east_m: Array, leg: NDArray[np.int64]) -> Array:
+def _los_many(legs: Array, lookahead_m: float, north_m: Array, east_m: Array, leg: NDArray[np.int64]) -> Array:
     course = np.empty(north_m.shape[0])
     for k in range(north_m.shape[0]):
-        course[k] = los_kernel(route, north_m[k], east_m[k], leg[k])
+        course[k] = los_kernel(legs, lookahead_m, north_m[k], east_m[k], leg[k])
     return course
 
 
 @njit(cache=True)
-def _guide_many(route: RouteArrays, north_m: Array, east_m: Array,
+def _guide_many(legs: Array, lookahead_m: float, acceptance_radius_m: float, north_m: Array, east_m: Array,
                 leg: NDArray[np.int64]) -> tuple[Array, NDArray[np.int64]]:
-    course, legs = np.empty(north_m.shape[0]), np.empty(north_m.shape[0], dtype=np.int64)
+    course, legs_out = np.empty(north_m.shape[0]), np.empty(north_m.shape[0], dtype=np.int64)
     for k in range(north_m.shape[0]):
-        course[k], legs[k] = guide_kernel(route, north_m[k], east_m[k], leg[k])
-    return course, legs
+        course[k], legs_out[k] = guide_kernel(legs, lookahead_m, acceptance_radius_m, north_m[k], east_m[k], leg[k])
+    return course, legs_out
 
 
 def _flat(north_m: Array | float, east_m: Array | float,
@@ -130,7 +144,7 @@ def leg_coordinates(route: RouteGeometry, north_m: Array | float, east_m: Array 
                     leg: NDArray[np.int64] | int) -> tuple[Array, Array]:
     """Along-track distance and cross-track error (m, positive = starboard of the leg) on a leg."""
     shape, n, e, g = _flat(north_m, east_m, leg)
-    along, cross = _legs_many(route.kernel_args(), n, e, g)
+    along, cross = _legs_many(route.legs, n, e, g)
     return along.reshape(shape), cross.reshape(shape)
 
 
@@ -141,9 +155,9 @@ def guide(route: RouteGeometry, north_m: Array | float, east_m: Array | float,
     Scalars in, (float, int) out (the simulator's path); arrays of any matching shape in, arrays out.
     """
     if isinstance(north_m, float | int) and isinstance(east_m, float | int) and isinstance(leg, int):
-        return guide_kernel(route.kernel_args(), float(north_m), float(east_m), leg)
+        return guide_kernel(*route.kernel_args(), float(north_m), float(east_m), leg)
     shape, n, e, g = _flat(north_m, east_m, leg)
-    course, legs = _guide_many(route.kernel_args(), n, e, g)
+    course, legs = _guide_many(*route.kernel_args(), n, e, g)
     return course.reshape(shape), legs.reshape(shape)
 
 
@@ -157,4 +171,4 @@ def los_course(route: RouteGeometry, north_m: Array | float, east_m: Array | flo
                leg: NDArray[np.int64] | int) -> Array:
     """LOS course reference χ_d = α + atan(−e / Δ) (rad) on the given leg (no waypoint switching)."""
     shape, n, e, g = _flat(north_m, east_m, leg)
-    return _los_many(route.kernel_args(), n, e, g).reshape(shape)
+    return _los_many(route.legs, route.lookahead_m, n, e, g).reshape(shape)
