@@ -54,6 +54,16 @@ class TargetStates:
         return TargetStates(tuple(ids), readonly(north_m), readonly(east_m), readonly(course_rad),
                             readonly(speed_mps), readonly(length_m), readonly(width_m))
 
+    def moved(self, north_m: Array, east_m: Array, course_rad: Array | None = None,
+              speed_mps: Array | None = None) -> TargetStates:
+        """The same targets at new positions (and courses, speeds): the new arrays are taken over read-only
+        (the caller hands them over and keeps no reference), the unchanged ones shared."""
+        fresh = [a for a in (north_m, east_m, course_rad, speed_mps) if a is not None]
+        for a in fresh:
+            a.setflags(write=False)
+        return TargetStates(self.ids, north_m, east_m, self.course_rad if course_rad is None else course_rad,
+                            self.speed_mps if speed_mps is None else speed_mps, self.length_m, self.width_m)
+
     @property
     def count(self) -> int:
         """Number of targets."""

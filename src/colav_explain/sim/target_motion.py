@@ -17,8 +17,7 @@ from colav_explain.sim.target_behaviour import steer
 def straight(targets: TargetStates, dt_s: float) -> TargetStates:
     """Every target one step along its constant velocity."""
     vn, ve = targets.velocity()
-    return TargetStates.build(targets.ids, targets.north_m + vn * dt_s, targets.east_m + ve * dt_s,
-                              targets.course_rad, targets.speed_mps, targets.length_m, targets.width_m)
+    return targets.moved(targets.north_m + vn * dt_s, targets.east_m + ve * dt_s)
 
 
 def give_way(moved: TargetStates, before: TargetStates, specs: tuple[TargetSpec, ...], own: OwnShipState,
@@ -29,8 +28,7 @@ def give_way(moved: TargetStates, before: TargetStates, specs: tuple[TargetSpec,
     course = steer(np.array([s.behaviour == "give-way" for s in specs]), np.array([s.course_rad for s in specs]),
                    before.north_m, before.east_m, before.course_rad, before.speed_mps, own.north_m, own.east_m,
                    own.course_rad, own.speed_mps, dt_s)
-    return TargetStates.build(moved.ids, moved.north_m, moved.east_m, course, moved.speed_mps, moved.length_m,
-                              moved.width_m)
+    return moved.moved(moved.north_m, moved.east_m, course)
 
 
 def follow_motions(moved: TargetStates, specs: tuple[TargetSpec, ...], time_s: float) -> TargetStates:
@@ -44,7 +42,7 @@ def follow_motions(moved: TargetStates, specs: tuple[TargetSpec, ...], time_s: f
             north[i], east[i], course[i], speed[i] = track_state(spec.track, time_s)
         elif spec.route is not None:
             north[i], east[i], course[i], speed[i] = route_state(spec.route, time_s)
-    return TargetStates.build(moved.ids, north, east, course, speed, moved.length_m, moved.width_m)
+    return moved.moved(north, east, course, speed)
 
 
 def advance(targets: TargetStates, specs: tuple[TargetSpec, ...], own: OwnShipState, time_s: float,

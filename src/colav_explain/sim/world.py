@@ -5,13 +5,17 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+from numpy.typing import NDArray
 
 from colav_explain.scenario.model import Scenario, TargetSpec
 from colav_explain.sim import target_motion
-from colav_explain.sim.guidance import RouteGeometry, guide, update_leg
+from colav_explain.sim.guidance import RouteGeometry, guide, guide_kernel, update_leg
 from colav_explain.sim.state import Observation, OwnShipState, TargetStates
-from colav_explain.sim.vessel_models import get_model, rk4_step
+from colav_explain.sim.vessel_models import get_model, model_constants, rk4_kernel
 
 
 @dataclass(frozen=True, slots=True)
@@ -54,13 +58,25 @@ def autopilot_references(world: World) -> tuple[float, float, int]:
     return float(course_ref), own.route.speed_mps, int(leg)
 
 
+@njit(cache=True)
+def own_step_kernel(legs: NDArray[np.float64], lookahead_m: float, acceptance_radius_m: float, north_m: float,
+                    east_m: float, course_rad: float, speed_mps: float, leg: int, course_offset_rad: float,
+                    speed_factor: float, speed_ref_mps: float, constants: tuple[float, float, float, float, float],
+                    dt_s: float) -> tuple[float, float, float, float, int]:
+    """One own-ship step: LOS reference (and leg switching) at the start, then RK4 with the offsets applied."""
+    course_ref, new_leg = guide_kernel(legs, lookahead_m, acceptance_radius_m, north_m, east_m, leg)
+    n, e, c, u = rk4_kernel(north_m, east_m, course_rad, speed_mps, course_ref + course_offset_rad,
+                            speed_ref_mps * speed_factor, constants, dt_s)
+    return n, e, c, u, new_leg
+
+
 def step(world: World, course_offset_rad: float, speed_factor: float, dt_s: float) -> World:
     """Advance by ``dt_s``: the own ship under LOS + offsets (RK4), the targets by their kind of motion."""
-    course_ref, speed_ref, leg = autopilot_references(world)
     own = world.own
-    n, e, c, u = rk4_step(own.north_m, own.east_m, own.course_rad, own.speed_mps, course_ref + course_offset_rad,
-                          speed_ref * speed_factor, own.model, dt_s)
-    new_own = replace(own, north_m=float(n), east_m=float(e), course_rad=float(c), speed_mps=float(u), leg_index=leg)
+    n, e, c, u, leg = own_step_kernel(*own.route.kernel_args(), float(own.north_m), float(own.east_m),
+                                      float(own.course_rad), float(own.speed_mps), int(own.leg_index),
+                                      float(course_offset_rad), float(speed_factor), float(own.route.speed_mps),
+                                      model_constants(own.model), float(dt_s))
+    new_own = OwnShipState(n, e, c, u, leg, own.route, own.model)
     new_targets = target_motion.advance(world.targets, world.target_specs, own, world.time_s, dt_s)
     return World(world.time_s + dt_s, new_own, new_targets, world.target_specs)
-
