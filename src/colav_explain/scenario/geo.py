@@ -13,24 +13,36 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from pyproj import Geod, Transformer
 
 from colav_explain.units import rad, wrap_to_pi
 
+if TYPE_CHECKING:
+    from pyproj import Geod, Transformer
+
 Array = NDArray[np.float64]
-_WGS84 = Geod(ellps="WGS84")
+
+
+@lru_cache(maxsize=1)
+def _wgs84() -> Geod:
+    # pyproj is imported on first use: a run of a scenario in the NED frame never needs it (CLI start-up time)
+    from pyproj import Geod
+
+    return Geod(ellps="WGS84")
 
 
 def distance_m(lat1_deg: float, lon1_deg: float, lat2_deg: float, lon2_deg: float) -> float:
     """Geodesic distance between two WGS 84 positions (m)."""
-    return float(_WGS84.inv(lon1_deg, lat1_deg, lon2_deg, lat2_deg)[2])
+    return float(_wgs84().inv(lon1_deg, lat1_deg, lon2_deg, lat2_deg)[2])
 
 
 @lru_cache(maxsize=32)
 def _transformer(lat_deg: float, lon_deg: float) -> Transformer:
+    from pyproj import Transformer
+
     aeqd = f"+proj=aeqd +lat_0={lat_deg!r} +lon_0={lon_deg!r} +x_0=0 +y_0=0 +ellps=WGS84 +units=m +no_defs"
     return Transformer.from_crs("EPSG:4326", aeqd, always_xy=True)
 
