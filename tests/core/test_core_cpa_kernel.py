@@ -44,8 +44,10 @@ def test_kernel_matches_brute_force_and_closed_form(own, targets, data):
     ove = np.array([[o[3]] * len(TIME) for o in own])
     tn, te = np.array([t[0] for t in tgt_tracks]), np.array([t[1] for t in tgt_tracks])
     tvn, tve = np.array([t[2] for t in targets]), np.array([t[3] for t in targets])
-    cpa, tcpa, rel_n, rel_e, vn_c, ve_c, hazard, hazard_t = cpa_and_hazard(
-        on, oe, ovn, ove, TIME, tn, te, tvn, tve, safe, counted, K_COLL, P, Q)
+    t_course = np.array([data.draw(st.floats(-math.pi, math.pi)) for _ in targets])
+    own_course = 0.3  # the heading used when the own ship is (nearly) stopped
+    cpa, tcpa, side, ahead, aspect, hazard, hazard_t = cpa_and_hazard(
+        on, oe, ovn, ove, TIME, tn, te, tvn, tve, t_course, own_course, safe, counted, K_COLL, P, Q)
     for k, o in enumerate(own):
         for i, t in enumerate(targets):
             d = [math.hypot(tn[i, j] - on[k, j], te[i, j] - oe[k, j]) for j in range(len(TIME))]
@@ -54,9 +56,19 @@ def test_kernel_matches_brute_force_and_closed_form(own, targets, data):
             # the kernel's CPA sample is a closest one (two samples may tie to rounding: either is right)
             jk = int(np.flatnonzero(tcpa[k, i] == TIME)[0])
             assert math.isclose(d[jk], d[j], rel_tol=1e-12, abs_tol=1e-9)
-            assert math.isclose(rel_n[k, i], tn[i, jk] - on[k, jk], abs_tol=1e-9)
-            assert math.isclose(rel_e[k, i], te[i, jk] - oe[k, jk], abs_tol=1e-9)
-            assert (vn_c[k, i], ve_c[k, i]) == (o[2], o[3])
+            # passing geometry at that sample, from plain trigonometry
+            rel_n, rel_e = tn[i, jk] - on[k, jk], te[i, jk] - oe[k, jk]
+            heading = math.atan2(o[3], o[2]) if math.hypot(o[2], o[3]) > 0.1 else own_course
+            beta = math.remainder(math.atan2(rel_e, rel_n) - heading, 2.0 * math.pi)
+            if 1e-9 < abs(beta) < math.pi - 1e-9:  # off the ties dead ahead and dead astern
+                assert side[k, i] == (1 if beta > 0.0 else -1)
+            along = -rel_n * math.cos(t_course[i]) - rel_e * math.sin(t_course[i])
+            if abs(along - 1e-6) > 1e-9:
+                assert bool(ahead[k, i]) == (along > 1e-6)
+            expected_aspect = math.atan2(-rel_e, -rel_n) - t_course[i]
+            assert -math.pi <= aspect[k, i] < math.pi
+            assert math.isclose(math.cos(aspect[k, i]), math.cos(expected_aspect), abs_tol=1e-9)
+            assert math.isclose(math.sin(aspect[k, i]), math.sin(expected_aspect), abs_tol=1e-9)
             # within the sampled window the closed form bounds the sampled CPA from below
             d_cf, t_cf = (float(x) for x in cpa_tcpa(t[0] - o[0], t[1] - o[1], t[2] - o[2], t[3] - o[3]))
             assert cpa[k, i] >= d_cf - 1e-4  # 0.1 mm: the closed form loses digits to cancellation near d = 0
@@ -82,7 +94,7 @@ def test_hazard_hand_example():
     zeros = np.zeros((1, len(TIME)))
     tn, te = np.array([100.0 - 5.0 * TIME]), np.zeros((1, len(TIME)))
     out = cpa_and_hazard(zeros, zeros, zeros, zeros, TIME, tn, te, np.array([-5.0]), np.array([0.0]),
-                         np.array([200.0]), np.array([True]), K_COLL, P, Q)
-    cpa, tcpa, hazard, hazard_t = out[0][0, 0], out[1][0, 0], out[6][0, 0], out[7][0, 0]
+                         np.array([math.pi]), 0.0, np.array([200.0]), np.array([True]), K_COLL, P, Q)
+    cpa, tcpa, hazard, hazard_t = out[0][0, 0], out[1][0, 0], out[5][0, 0], out[6][0, 0]
     assert (cpa, tcpa, hazard_t) == (0.0, 20.0, 20.0)
     assert math.isclose(hazard, 12.5 * 200.0**4 / math.sqrt(20.0), rel_tol=1e-12)

@@ -33,7 +33,6 @@ from colav_explain.planner import encounter as enc
 from colav_explain.planner.cpa import cpa_and_hazard
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.prediction import OwnPrediction
-from colav_explain.units import wrap_to_pi
 
 Array = NDArray[np.float64]
 
@@ -94,18 +93,12 @@ def measure(pred: OwnPrediction, targets_north_m: Array, targets_east_m: Array, 
     per target and ``maneuvering`` (k,) marks the candidates that leave the autopilot's references.
     ``speed_ref_mps`` is the floor of the relative speed in C (the autopilot's speed reference).
     """
-    # CPA along each prediction and hazard C R of the relevant targets (compiled, planner.cpa)
-    cpa, tcpa, rel_n, rel_e, vn_c, ve_c, hazard, hazard_time = cpa_and_hazard(
+    # CPA along each prediction, passing geometry at CPA and hazard C R of the relevant targets (compiled, planner.cpa)
+    cpa, tcpa, side, crosses_ahead, aspect_cpa, hazard, hazard_time = cpa_and_hazard(
         pred.north_m, pred.east_m, pred.velocity_north_mps, pred.velocity_east_mps, pred.time_s, targets_north_m,
-        targets_east_m, targets_vn_mps, targets_ve_mps, safe_distance_m, relevant, params.k_coll,
-        params.p_exponent, params.q_exponent, float(speed_ref_mps))
-    # passing geometry at CPA
-    heading = np.where(np.hypot(vn_c, ve_c) > 0.1, np.arctan2(ve_c, vn_c), own_course_rad)
-    beta = wrap_to_pi(np.arctan2(rel_e, rel_n) - heading)
-    side = np.where(beta >= 0.0, 1, -1).astype(np.int64)
-    t_course = targets_course_rad[None, :]
-    crosses_ahead = (-rel_n * np.cos(t_course) - rel_e * np.sin(t_course)) > 1e-6  # 1 µm: frame-independent ties
-    aspect_cpa = wrap_to_pi(np.arctan2(-rel_e, -rel_n) - t_course)
+        targets_east_m, targets_vn_mps, targets_ve_mps, np.ascontiguousarray(targets_course_rad, dtype=np.float64),
+        float(own_course_rad), safe_distance_m, relevant, params.k_coll, params.p_exponent, params.q_exponent,
+        float(speed_ref_mps))
     # COLREG violation and transitions, judged for every assessed target (not gated by the candidate's own CPA)
     sit = encounter.situation[None, :]
     close = np.broadcast_to(assessed[None, :], cpa.shape)

@@ -3,7 +3,8 @@
 For candidate k and target i over the samples j of the cost grid: d²_kij = |p_i(t_j) − p_k(t_j)|²; the CPA
 is the first sample of least d²; the hazard is max over j ≥ 1 with d_kij ≤ d_safe,i of
 C R = K_coll max(|v_k(t_j) − v_i|, U_floor)² · (d_safe,i² / max(d²_kij, 1 m²))^(q/2) / t_j^p (``cost`` names the terms),
-for the targets that ``counted`` selects; its time is the first sample of that maximum.
+for the targets that ``counted`` selects; its time is the first sample of that maximum. The passing geometry at
+the CPA (side, ahead of the target's beam, aspect) comes out of the same pass.
 """
 
 from __future__ import annotations
@@ -11,6 +12,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 from numpy.typing import NDArray
+
+from colav_explain.sim.vessel_models import wrap_kernel
 
 Array = NDArray[np.float64]
 
@@ -34,19 +37,25 @@ def _power(base: float, exponent: float) -> float:
 @njit(cache=True)
 def cpa_and_hazard(own_north_m: Array, own_east_m: Array, own_vn_mps: Array, own_ve_mps: Array, time_s: Array,
                    targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
-                   safe_distance_m: Array, counted: NDArray[np.bool_], k_coll: float, p_exponent: float,
-                   q_exponent: float, speed_floor_mps: float = 0.0) -> tuple[Array, Array, Array, Array, Array, Array,
-                                                                             Array, Array]:
-    """CPA and hazard of every candidate (k) × target (i), as (k, i) arrays.
+                   targets_course_rad: Array, own_course_rad: float, safe_distance_m: Array,
+                   counted: NDArray[np.bool_], k_coll: float, p_exponent: float, q_exponent: float,
+                   speed_floor_mps: float = 0.0) -> tuple[Array, Array, NDArray[np.int64], NDArray[np.bool_], Array,
+                                                          Array, Array]:
+    """CPA, passing geometry and hazard of every candidate (k) × target (i), as (k, i) arrays.
 
-    Returns the CPA distance (m) and time (s); target minus own position (north, east, m) and own velocity
-    (north, east, m/s) at the CPA; the hazard C·R (0 where none) and its time (s, nan where none). Own arrays
+    Returns the CPA distance (m) and time (s); at the CPA, the side the target passes on (+1 starboard, −1
+    port, relative to the own ship's heading there, ``own_course_rad`` when it is nearly stopped), whether the
+    own ship is ahead of the target's beam (1 µm margin: frame-independent ties) and the own ship's bearing
+    from the target's course (rad); the hazard C·R (0 where none) and its time (s, nan where none). Own arrays
     are (n_candidates, n_samples + 1), target positions (n_targets, n_samples + 1), the rest per target.
     The relative speed in C is at least ``speed_floor_mps`` (a close pass while overtaking is no safer).
     """
     floor2 = speed_floor_mps * speed_floor_mps
     n_cand, n_targets, n_j = own_north_m.shape[0], targets_north_m.shape[0], time_s.shape[0]
-    out = np.zeros((8, n_cand, n_targets))
+    out = np.zeros((5, n_cand, n_targets))
+    side = np.empty((n_cand, n_targets), dtype=np.int64)
+    ahead = np.empty((n_cand, n_targets), dtype=np.bool_)
+    t_cos, t_sin = np.cos(targets_course_rad), np.sin(targets_course_rad)
     d2 = np.empty(n_j)
     d2_bits = d2.view(np.int64)  # d² ≥ 0: its bit patterns order as the values do, and integer minima vectorise
     half_q = 0.5 * q_exponent
@@ -64,9 +73,12 @@ def cpa_and_hazard(own_north_m: Array, own_east_m: Array, own_vn_mps: Array, own
             while d2_bits[best] != least:
                 best += 1
             out[0, k, i], out[1, k, i] = np.sqrt(d2[best]), time_s[best]
-            out[2, k, i], out[3, k, i] = tn[best] - own_n[best], te[best] - own_e[best]
-            out[4, k, i], out[5, k, i] = own_vn[best], own_ve[best]
-            out[7, k, i] = np.nan
+            rel_n, rel_e, vn_c, ve_c = tn[best] - own_n[best], te[best] - own_e[best], own_vn[best], own_ve[best]
+            heading = np.arctan2(ve_c, vn_c) if np.hypot(vn_c, ve_c) > 0.1 else own_course_rad
+            side[k, i] = 1 if wrap_kernel(np.arctan2(rel_e, rel_n) - heading) >= 0.0 else -1
+            ahead[k, i] = (-rel_n * t_cos[i] - rel_e * t_sin[i]) > 1e-6
+            out[2, k, i] = wrap_kernel(np.arctan2(-rel_e, -rel_n) - targets_course_rad[i])
+            out[4, k, i] = np.nan
             safe2 = safe_distance_m[i] * safe_distance_m[i]
             if not counted[i] or d2[best] > safe2:
                 continue
@@ -80,5 +92,5 @@ def cpa_and_hazard(own_north_m: Array, own_east_m: Array, own_vn_mps: Array, own
                     if value > top:
                         top, top_j = value, j
             if top > 0.0:
-                out[6, k, i], out[7, k, i] = top, time_s[top_j]
-    return out[0], out[1], out[2], out[3], out[4], out[5], out[6], out[7]
+                out[3, k, i], out[4, k, i] = top, time_s[top_j]
+    return out[0], out[1], side, ahead, out[2], out[3], out[4]

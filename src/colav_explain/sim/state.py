@@ -56,8 +56,10 @@ class TargetStates:
 
     def moved(self, north_m: Array, east_m: Array, course_rad: Array | None = None,
               speed_mps: Array | None = None) -> TargetStates:
-        """The same targets at new positions (and courses, speeds): the new arrays are taken over read-only
-        (the caller hands them over and keeps no reference), the unchanged ones shared."""
+        """The same targets at new positions (and courses, speeds), sharing the unchanged arrays.
+
+        The new arrays are taken over and made read-only: the caller hands them over and keeps no reference.
+        """
         fresh = [a for a in (north_m, east_m, course_rad, speed_mps) if a is not None]
         for a in fresh:
             a.setflags(write=False)

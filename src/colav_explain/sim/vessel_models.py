@@ -99,7 +99,7 @@ def _clip(value: float, low: float, high: float) -> float:
 
 
 @njit(cache=True)
-def _wrap(angle_rad: float) -> float:
+def wrap_kernel(angle_rad: float) -> float:
     """(angle + π) mod 2π − π, as ``units.wrap_to_pi``, skipping the modulo when the angle is already in range."""
     shifted = angle_rad + np.pi
     if 0.0 <= shifted < _TWO_PI:
@@ -112,7 +112,7 @@ def rates_kernel(course_rad: float, speed_mps: float, course_cmd_rad: float, spe
                  constants: tuple[float, float, float, float, float]) -> tuple[float, float]:
     """Course rate (rad/s) and acceleration (m/s²) for one ship; ``constants`` from :func:`model_constants`."""
     t_course, t_speed, r_max, a_max, u_max = constants
-    error = _wrap(course_cmd_rad - course_rad)
+    error = wrap_kernel(course_cmd_rad - course_rad)
     target = _clip(speed_cmd_mps, 0.0, u_max)
     return (_clip(error * (1.0 / t_course), -r_max, r_max),
             _clip((target - speed_mps) * (1.0 / t_speed), -a_max, a_max))
@@ -145,7 +145,7 @@ def rk4_from_velocity(north_m: float, east_m: float, course_rad: float, speed_mp
     sixth = dt_s / 6.0
     vn = vn_mps + 2.0 * u2 * np.cos(c2) + 2.0 * u3 * np.cos(c3) + u4 * np.cos(c4)
     ve = ve_mps + 2.0 * u2 * np.sin(c2) + 2.0 * u3 * np.sin(c3) + u4 * np.sin(c4)
-    course = _wrap(c1 + sixth * (r1 + 2.0 * r2 + 2.0 * r3 + r4))
+    course = wrap_kernel(c1 + sixth * (r1 + 2.0 * r2 + 2.0 * r3 + r4))
     speed = u1 + sixth * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
     return north_m + sixth * vn, east_m + sixth * ve, course, speed if speed >= 0.0 else 0.0
 
