@@ -1,4 +1,4 @@
-"""COLREG situation of each target at the planning time, and the own ship's role (pure, vectorised).
+"""COLREG situation of each target at the planning time, and the own ship's role (pure; one compiled pass).
 
 Situation (own ship's point of view), decided in this order:
 
@@ -17,11 +17,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 
-from colav_explain.geometry import bearing_rad, cpa_tcpa, relative_bearing_rad, velocity
 from colav_explain.planner.params import SbmpcParams
-from colav_explain.units import wrap_to_pi
+from colav_explain.sim.vessel_models import wrap_kernel
 
 SITUATIONS = ("none", "head-on", "overtaking", "overtaken", "crossing-give-way", "crossing-stand-on")
 """Situation names; index = situation code."""
@@ -57,26 +57,59 @@ class Encounter:
     """Straight-line time to CPA (0 when the range is opening)."""
 
 
+@njit(cache=True)
+def _classify_kernel(own_north_m: float, own_east_m: float, own_course_rad: float, own_speed_mps: float,
+                     north_m: NDArray[np.float64], east_m: NDArray[np.float64], course_rad: NDArray[np.float64],
+                     speed_mps: NDArray[np.float64], moving_speed_mps: float, head_on_angle_rad: float,
+                     overtaking_angle_rad: float) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
+    """Situation codes and the (6, n_targets) geometry: range, bearing, relative bearing, aspect, CPA, TCPA."""
+    n = north_m.shape[0]
+    situation = np.empty(n, dtype=np.int64)
+    geometry = np.empty((6, n))
+    own_vn, own_ve = own_speed_mps * np.cos(own_course_rad), own_speed_mps * np.sin(own_course_rad)
+    abaft = overtaking_angle_rad
+    for i in range(n):
+        dn, de = north_m[i] - own_north_m, east_m[i] - own_east_m
+        brg = wrap_kernel(np.arctan2(de, dn))
+        rel = wrap_kernel(brg - own_course_rad)
+        aspect = wrap_kernel(brg + np.pi - course_rad[i])
+        speed = speed_mps[i]
+        rvn, rve = speed * np.cos(course_rad[i]) - own_vn, speed * np.sin(course_rad[i]) - own_ve
+        # closed-form CPA/TCPA (geometry.cpa_tcpa)
+        v2 = rvn * rvn + rve * rve
+        tcpa = -(dn * rvn + de * rve) / v2 if v2 > 1e-12 else 0.0
+        tcpa = tcpa if tcpa >= 0.0 else 0.0
+        geometry[0, i], geometry[1, i], geometry[2, i], geometry[3, i] = np.hypot(dn, de), brg, rel, aspect
+        geometry[4, i], geometry[5, i] = np.hypot(dn + rvn * tcpa, de + rve * tcpa), tcpa
+        closing = (dn * rvn + de * rve) < 0.0
+        moving = (speed > moving_speed_mps) and (own_speed_mps > moving_speed_mps)
+        reciprocal = abs(wrap_kernel(course_rad[i] - own_course_rad - np.pi)) < head_on_angle_rad
+        # later rules override earlier ones
+        code = CROSSING_GIVE_WAY if rel >= 0.0 else CROSSING_STAND_ON
+        if abs(rel) < head_on_angle_rad and reciprocal:
+            code = HEAD_ON
+        if abs(aspect) > abaft and own_speed_mps > speed:
+            code = OVERTAKING
+        if abs(rel) > abaft and speed > own_speed_mps:
+            code = OVERTAKEN
+        situation[i] = code if moving and closing else NONE
+    return situation, geometry
+
+
 def classify(own_north_m: float, own_east_m: float, own_course_rad: float, own_speed_mps: float,
              north_m: NDArray[np.float64], east_m: NDArray[np.float64], course_rad: NDArray[np.float64],
              speed_mps: NDArray[np.float64], params: SbmpcParams) -> Encounter:
-    """Classify every target's COLREG situation as seen from the own ship."""
-    brg = bearing_rad(own_north_m, own_east_m, north_m, east_m)
-    rel = relative_bearing_rad(own_course_rad, brg)
-    aspect = relative_bearing_rad(course_rad, brg + np.pi)
-    rng = np.hypot(north_m - own_north_m, east_m - own_east_m)
-    own_vn, own_ve = velocity(own_course_rad, own_speed_mps)
-    vn, ve = velocity(course_rad, speed_mps)
-    cpa, tcpa = cpa_tcpa(north_m - own_north_m, east_m - own_east_m, vn - own_vn, ve - own_ve)
-    closing = ((north_m - own_north_m) * (vn - own_vn) + (east_m - own_east_m) * (ve - own_ve)) < 0.0
-    moving = (speed_mps > params.moving_speed_mps) & (own_speed_mps > params.moving_speed_mps)
-    abaft = params.overtaking_angle_rad
-    reciprocal = np.abs(wrap_to_pi(course_rad - own_course_rad - np.pi)) < params.head_on_angle_rad
-    situation = np.where(rel >= 0.0, CROSSING_GIVE_WAY, CROSSING_STAND_ON)
-    situation = np.where((np.abs(rel) < params.head_on_angle_rad) & reciprocal, HEAD_ON, situation)
-    situation = np.where((np.abs(aspect) > abaft) & (own_speed_mps > speed_mps), OVERTAKING, situation)
-    situation = np.where((np.abs(rel) > abaft) & (speed_mps > own_speed_mps), OVERTAKEN, situation)
-    situation = np.where(moving & closing, situation, NONE).astype(np.int64)
+    """Classify every target's COLREG situation as seen from the own ship (one compiled pass)."""
+    def f64(a: NDArray[np.float64]) -> NDArray[np.float64]:
+        return np.ascontiguousarray(a, dtype=np.float64).reshape(-1)
+
+    situation, geometry = _classify_kernel(float(own_north_m), float(own_east_m), float(own_course_rad),
+                                           float(own_speed_mps), f64(north_m), f64(east_m), f64(course_rad),
+                                           f64(speed_mps), float(params.moving_speed_mps),
+                                           float(params.head_on_angle_rad), float(params.overtaking_angle_rad))
+    situation.setflags(write=False)
+    geometry.setflags(write=False)
+    rng, brg, rel, aspect, cpa, tcpa = geometry
     return Encounter(situation, rng, brg, rel, aspect, cpa, tcpa)
 
 
