@@ -279,7 +279,8 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     # Rule 17(a)(i) binds only while the own ship is stand-on to every target it answers: a give-way duty to
     # another assessed target, or a stand-on target past 17(a)(i), means it acts anyway (it still must not turn
     # to port for a port-side vessel, Rule 17(c)); then every target's full hazard counts
-    give_way_duty = assessed & np.isin(encounter.situation, [enc.HEAD_ON, enc.OVERTAKING, enc.CROSSING_GIVE_WAY])
+    sit = encounter.situation
+    give_way_duty = assessed & ((sit == enc.HEAD_ON) | (sit == enc.OVERTAKING) | (sit == enc.CROSSING_GIVE_WAY))
     acting = bool(give_way_duty.any() or (stage > enc.STAND_ON_KEEP).any())
     cost_stage = readonly(np.where(acting & (stage == enc.STAND_ON_KEEP), enc.STAND_ON_NONE, stage), np.int64)
     pred, tn, te, m = evaluate(assessed)
