@@ -46,7 +46,7 @@ def test_kernel_matches_brute_force_and_closed_form(own, targets, data):
     tvn, tve = np.array([t[2] for t in targets]), np.array([t[3] for t in targets])
     t_course = np.array([data.draw(st.floats(-math.pi, math.pi)) for _ in targets])
     own_course = 0.3  # the heading used when the own ship is (nearly) stopped
-    cpa, tcpa, side, ahead, aspect, hazard, hazard_t = cpa_and_hazard(
+    cpa, tcpa, side, ahead, aspect, hazard, hazard_t, _, _ = cpa_and_hazard(
         on, oe, ovn, ove, TIME, tn, te, tvn, tve, t_course, own_course, safe, counted, K_COLL, P, Q)
     for k, o in enumerate(own):
         for i, t in enumerate(targets):
