@@ -27,6 +27,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 
 from colav_explain.planner import encounter as enc
@@ -83,6 +84,69 @@ def _readonly(*arrays: NDArray) -> tuple[NDArray, ...]:
     return arrays
 
 
+@njit(cache=True)
+def _rules(cpa: Array, side: NDArray[np.int64], crosses_ahead: NDArray[np.bool_], aspect_cpa: Array,
+           situation: NDArray[np.int64], relative_bearing_rad: Array, aspect_rad: Array, assessed: NDArray[np.bool_],
+           stand_on_stage: NDArray[np.int64], contact_m: Array, course_offsets_rad: Array,
+           maneuvering: NDArray[np.bool_], band: float) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """Violation and transition codes (k, i), rule by rule; within each, a later rule overrides an earlier one."""
+    n_cand, n_targets = cpa.shape
+    violation = np.full((n_cand, n_targets), NO_VIOLATION, dtype=np.int64)
+    transition = np.full((n_cand, n_targets), NO_TRANSITION, dtype=np.int64)
+    for i in range(n_targets):
+        sit, close = situation[i], assessed[i]
+        head_on, give_way = sit == enc.HEAD_ON, sit == enc.CROSSING_GIVE_WAY
+        # Rule 17: keep course and speed at 17(a)(i); never to port for a vessel on the port side (17(c)), also
+        # when overtaken by a vessel on the port side
+        port_side = relative_bearing_rad[i] < 0.0
+        stand_on = (sit == enc.CROSSING_STAND_ON) or ((sit == enc.OVERTAKEN) and port_side)
+        keep = stand_on_stage[i] == enc.STAND_ON_KEEP
+        rel0, asp0 = relative_bearing_rad[i], aspect_rad[i]
+        start_starboard = rel0 >= 0.0
+        start_aspect_starboard = asp0 >= 0.0
+        sided = (abs(rel0) >= band) and (abs(rel0) <= np.pi - band)
+        aspect_sided = (abs(asp0) >= band) and (abs(asp0) <= np.pi - band)
+        # overtaking or overtaken, on near-parallel courses: the side is that of the target's track the own ship
+        # is on (the target's view), which the own ship's heading swinging through a turn does not change
+        overtake = (sit == enc.OVERTAKING) or (sit == enc.OVERTAKEN)
+        for k in range(n_cand):
+            port_turn = course_offsets_rad[k] < 0.0
+            starboard_side = side[k, i] > 0
+            # COLREG violation, judged for every assessed target (not gated by the candidate's own CPA)
+            v = NO_VIOLATION
+            if head_on and port_turn:
+                v = VIOLATION_PORT_TURN
+            if head_on and starboard_side:
+                v = VIOLATION_STARBOARD_PASSING
+            if give_way and port_turn:
+                v = VIOLATION_PORT_TURN
+            if give_way and crosses_ahead[k, i]:
+                v = VIOLATION_CROSSING_AHEAD
+            if stand_on and port_turn:
+                v = VIOLATION_PORT_TURN
+            if keep and maneuvering[k]:
+                v = VIOLATION_STAND_ON_ACTION
+            # on a collision course the passing side and "ahead" are undefined: not keeping clear is the violation
+            colliding = cpa[k, i] < contact_m[i]
+            if (head_on or give_way) and colliding:
+                v = VIOLATION_COLLISION
+            violation[k, i] = v if close else NO_VIOLATION
+            t = NO_TRANSITION
+            if overtake and aspect_sided and ((aspect_cpa[k, i] >= 0.0) != start_aspect_starboard):
+                t = TRANSITION_SIDE_SWITCH
+            if give_way and start_starboard and starboard_side and port_turn:
+                t = TRANSITION_PORT_MOVE
+            if head_on and not start_starboard and sided and starboard_side:
+                t = TRANSITION_PORT_TO_STARBOARD
+            if not (close and not colliding):
+                t = NO_TRANSITION
+            # standing on at 17(a)(i) is the rule: the give-way vessel's track, not the own ship, decides the side
+            if keep and not maneuvering[k]:
+                t = NO_TRANSITION
+            transition[k, i] = t
+    return violation, transition
+
+
 def measure(pred: OwnPrediction, targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array,
             targets_ve_mps: Array, targets_course_rad: Array, safe_distance_m: Array, contact_m: Array,
             relevant: NDArray[np.bool_],
@@ -103,44 +167,11 @@ def measure(pred: OwnPrediction, targets_north_m: Array, targets_east_m: Array, 
         targets_east_m, targets_vn_mps, targets_ve_mps, np.ascontiguousarray(targets_course_rad, dtype=np.float64),
         float(own_course_rad), safe_distance_m, relevant, params.k_coll, params.p_exponent, params.q_exponent,
         float(speed_ref_mps), params.horizon_s)
-    # COLREG violation and transitions, judged for every assessed target (not gated by the candidate's own CPA)
-    sit = encounter.situation[None, :]
-    close = np.broadcast_to(assessed[None, :], cpa.shape)
-    port_turn = (course_offsets_rad < 0.0)[:, None]
-    violation = np.full(cpa.shape, NO_VIOLATION, dtype=np.int64)
-    head_on, give_way = sit == enc.HEAD_ON, sit == enc.CROSSING_GIVE_WAY
-    violation = np.where(head_on & port_turn, VIOLATION_PORT_TURN, violation)
-    violation = np.where(head_on & (side > 0), VIOLATION_STARBOARD_PASSING, violation)
-    violation = np.where(give_way & port_turn, VIOLATION_PORT_TURN, violation)
-    violation = np.where(give_way & crosses_ahead, VIOLATION_CROSSING_AHEAD, violation)
-    # Rule 17: keep course and speed at 17(a)(i); never to port for a vessel on the port side (17(c)), also
-    # when overtaken by a vessel on the port side
-    port_side = (encounter.relative_bearing_rad < 0.0)[None, :]
-    stand_on = (sit == enc.CROSSING_STAND_ON) | ((sit == enc.OVERTAKEN) & port_side)
-    violation = np.where(stand_on & port_turn, VIOLATION_PORT_TURN, violation)
-    keep = (stand_on_stage == enc.STAND_ON_KEEP)[None, :]
-    violation = np.where(keep & maneuvering[:, None], VIOLATION_STAND_ON_ACTION, violation)
-    # on a collision course the passing side and "ahead" are undefined: not keeping clear is the violation
-    colliding = cpa < contact_m[None, :]
-    violation = np.where((head_on | give_way) & colliding, VIOLATION_COLLISION, violation)
-    violation = np.where(close, violation, NO_VIOLATION)
-    band = params.side_deadband_rad
-    rel0, asp0 = encounter.relative_bearing_rad, encounter.aspect_rad
-    start_starboard = (rel0 >= 0.0)[None, :]
-    start_aspect_starboard = (asp0 >= 0.0)[None, :]
-    sided = (np.abs(rel0) >= band)[None, :] & (np.abs(rel0) <= np.pi - band)[None, :]
-    aspect_sided = (np.abs(asp0) >= band)[None, :] & (np.abs(asp0) <= np.pi - band)[None, :]
-    transition = np.full(cpa.shape, NO_TRANSITION, dtype=np.int64)
-    # overtaking or overtaken, on near-parallel courses: the side is that of the target's track the own ship is
-    # on (the target's view), which the own ship's heading swinging through a turn does not change
-    overtake = (sit == enc.OVERTAKING) | (sit == enc.OVERTAKEN)
-    transition = np.where(overtake & aspect_sided & ((aspect_cpa >= 0.0) != start_aspect_starboard),
-                          TRANSITION_SIDE_SWITCH, transition)
-    transition = np.where(give_way & start_starboard & (side > 0) & port_turn, TRANSITION_PORT_MOVE, transition)
-    transition = np.where(head_on & ~start_starboard & sided & (side > 0), TRANSITION_PORT_TO_STARBOARD, transition)
-    transition = np.where(close & ~colliding, transition, NO_TRANSITION)
-    # standing on at 17(a)(i) is the rule: the give-way vessel's track, not the own ship, decides the side
-    transition = np.where(keep & ~maneuvering[:, None], NO_TRANSITION, transition)
+    violation, transition = _rules(cpa, side, crosses_ahead, aspect_cpa, encounter.situation,
+                                   encounter.relative_bearing_rad, encounter.aspect_rad, assessed, stand_on_stage,
+                                   np.ascontiguousarray(contact_m, dtype=np.float64),
+                                   np.ascontiguousarray(course_offsets_rad, dtype=np.float64), maneuvering,
+                                   float(params.side_deadband_rad))
     return Measures(*_readonly(cpa, tcpa, side, crosses_ahead, violation, transition, hazard, hazard_time, tail,
                                tail_time))
 
