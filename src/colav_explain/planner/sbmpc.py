@@ -252,14 +252,14 @@ def _stand_on_stages(observation: Observation, encounter: Encounter, assessed: N
     return readonly(out, np.int64)
 
 
-def _with_tail(m: Measures, in_play: NDArray[np.bool_]) -> Measures:
-    """The hazard of every target in play, with its straight-line tail beyond the horizon where that is larger.
+def _with_tail(m: Measures, counted: NDArray[np.bool_]) -> Measures:
+    """The hazard of the ``counted`` targets, with the straight-line tail beyond the horizon where that is larger.
 
-    In play: COLREG-assessed, or inside d_safe,i within the horizon for some candidate. Whether a target is in
-    play (and the planner active) is still decided within the horizon; once it is, a candidate that merely
-    postpones the closest approach past the horizon is no longer clear (the tail of ``planner.cpa``).
+    The planner counts every target's tail once some target is in play (COLREG-assessed, inside d_safe,i within
+    the horizon for some candidate, or held in play): whether it acts is still decided within the horizon, but
+    a candidate that merely postpones a closest approach past the horizon is no longer clear (``planner.cpa``).
     """
-    tail = in_play[None, :] & (m.tail_hazard > m.hazard)
+    tail = counted[None, :] & (m.tail_hazard > m.hazard)
     if not tail.any():
         return m
     hazard = np.where(tail, m.tail_hazard, m.hazard)
@@ -306,7 +306,7 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     leg = int(leg_array)
     everyone = readonly(np.ones(tg.count, dtype=bool), bool)
 
-    def evaluate(answered: NDArray[np.bool_]) -> tuple[OwnPrediction, Array, Array, Measures]:
+    def predict(answered: NDArray[np.bool_]) -> tuple[OwnPrediction, Array, Array]:
         # the offset is held until the answered targets are passed along each candidate's prediction
         pred = predict_own(own.north_m, own.east_m, own.course_rad, own.speed_mps, leg, own.route, own.model,
                            offsets, factors, tg.north_m[answered], tg.east_m[answered], vn[answered],
@@ -314,24 +314,38 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
         tn, te = predict_targets(tg.north_m, tg.east_m, vn, ve, pred.time_s)
         tn.setflags(write=False)
         te.setflags(write=False)
-        m = costs.measure(pred, tn, te, vn, ve, tg.course_rad, safe, contact, everyone, encounter, own.course_rad,
-                          offsets, params, assessed, cost_stage, maneuvering, own.route.speed_mps)
-        return pred, tn, te, m
+        return pred, tn, te
+
+    def measured(cost_stage: NDArray[np.int64]) -> Measures:
+        return costs.measure(pred, tn, te, vn, ve, tg.course_rad, safe, contact, everyone, encounter, own.course_rad,
+                             offsets, params, assessed, cost_stage, maneuvering, own.route.speed_mps)
+
+    def with_tails(m: Measures, cost_stage: NDArray[np.int64]) -> Measures:
+        # once the planner acts, it weighs every target's whole passing, the tail included
+        in_play = assessed | (m.hazard > 0.0).any(axis=0) | held_in_play
+        return _stand_on_hazard(_with_tail(m, readonly(np.full(tg.count, bool(in_play.any())), bool)), cost_stage,
+                                keep)
 
     # Rule 17(a)(i) binds only while the own ship is stand-on to every target it answers: a give-way duty to
-    # another assessed target, or a stand-on target past 17(a)(i), means it acts anyway (it still must not turn
-    # to port for a port-side vessel, Rule 17(c)); then every target's full hazard counts
+    # another assessed target, a stand-on target past 17(a)(i), or a hazard from another target that keeping
+    # course and speed runs into means it acts anyway (it still must not turn to port for a port-side vessel,
+    # Rule 17(c)); then every target's full hazard counts
     sit = encounter.situation
     give_way_duty = assessed & ((sit == enc.HEAD_ON) | (sit == enc.OVERTAKING) | (sit == enc.CROSSING_GIVE_WAY))
     acting = bool(give_way_duty.any() or (stage > enc.STAND_ON_KEEP).any())
     cost_stage = readonly(np.where(acting & (stage == enc.STAND_ON_KEEP), enc.STAND_ON_NONE, stage), np.int64)
     held_in_play = _held_in_play(observation, encounter, safe, memory)
-    pred, tn, te, m = evaluate(assessed)
+    pred, tn, te = predict(assessed)
+    m = measured(cost_stage)
     hazards = (m.hazard > 0.0).any(axis=0) | held_in_play
     if (hazards & ~assessed).any():  # hazard-only targets also hold the maneuver until they are passed
-        pred, tn, te, m = evaluate(readonly(assessed | hazards, bool))
-    in_play = readonly(assessed | (m.hazard > 0.0).any(axis=0) | held_in_play, bool)
-    m = _stand_on_hazard(_with_tail(m, in_play), cost_stage, keep)
+        pred, tn, te = predict(readonly(assessed | hazards, bool))
+        m = measured(cost_stage)
+    m = with_tails(m, cost_stage)
+    kept_into = (m.hazard[keep] > 0.0) & (cost_stage != enc.STAND_ON_KEEP)
+    if not acting and (cost_stage == enc.STAND_ON_KEEP).any() and kept_into.any():
+        cost_stage = readonly(np.where(stage == enc.STAND_ON_KEEP, enc.STAND_ON_NONE, stage), np.int64)
+        m = with_tails(measured(cost_stage), cost_stage)
     hazard_only = readonly(~assessed & (m.hazard > 0.0).any(axis=0), bool)
     recent = _recent_change(observation, memory, params)
     active = bool(assessed.any() or hazard_only.any() or recent)
