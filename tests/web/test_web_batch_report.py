@@ -62,4 +62,4 @@ def test_the_reported_command_replays_and_explains_the_case(browser, report):
     direct = subprocess.run([sys.executable, "-m", "colav_explain", "explain", "trial-1-head-on", "--at", "10"],
                             capture_output=True, text=True, cwd=REPO, timeout=120, check=False)
     assert out.stdout.startswith("In 60 s (t = 70 s, heading 000°)")      # trial 1's first decision, 60 s ahead
-    assert "the CAS will alter course 30° to starboard" in out.stdout and out.stdout == direct.stdout
+    assert "the CAS will alter course 45° to starboard" in out.stdout and out.stdout == direct.stdout

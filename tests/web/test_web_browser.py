@@ -147,6 +147,8 @@ def test_decision_point_action_table_and_explanations_match_the_engine(open_page
     page.evaluate(f"window.__xai.seek({dp + 2})")
     wait_until(page, "window.__xai.state().ready")
     assert (f"t = {later[0]:g} s" if later else "none ahead") in text(page, "decision-countdown")
+    page.evaluate(f"window.__xai.seek({dp - 45})")   # a decision point ahead: its explanation is shown
+    wait_until(page, "window.__xai.state().ready")
     page.click(tid("toggle-explanations"))
     assert page.locator(tid("explanation-nominal")).count() == 0
     assert "hidden" in text(page, "explanation-note")
@@ -156,17 +158,20 @@ def test_decision_point_action_table_and_explanations_match_the_engine(open_page
 
 
 def _click_on_polyline(page: Any, selector: str) -> None:
-    """A real mouse click on a point of an SVG polyline that no other element covers."""
-    x, y = page.evaluate(f"""(() => {{
+    """A real mouse click on a point of an SVG polyline that no other element covers (and that takes the click)."""
+    points = page.evaluate(f"""(() => {{
         const line = document.querySelector("{selector}");
         const box = line.ownerSVGElement.getBoundingClientRect();
-        for (const p of line.getAttribute("points").split(" ").reverse()) {{
-            const [x, y] = p.split(",").map(Number);
-            if (document.elementFromPoint(box.x + x, box.y + y) === line) return [box.x + x, box.y + y];
-        }}
-        return null;
+        return line.getAttribute("points").split(" ").reverse().map((p) => p.split(",").map(Number))
+            .map(([x, y]) => [box.x + x, box.y + y])
+            .filter(([x, y]) => document.elementFromPoint(x, y) === line);
     }})()""")
-    page.mouse.click(x, y)
+    assert points, f"no uncovered point on {selector}"
+    for x, y in points:
+        page.mouse.click(x, y)
+        if page.evaluate("window.__xai.state().requested !== null"):
+            return
+    raise AssertionError(f"no click on {selector} was taken")
 
 
 def test_characteristic_candidate_click_and_question(open_page: Any, live: LiveServer) -> None:

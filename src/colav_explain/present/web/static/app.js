@@ -349,7 +349,8 @@ function render() {
     decided: dp === undefined ? null : state.decisions.get(dp), alarms: plan.situations.filter((s) => dangerous.has(s.target_id)),
     acked: state.acked, unit,
   });
-  const note = dp === undefined ? "No decision point ahead: the CAS follows the autopilot."
+  const holding = plan.chosen_index !== plan.nominal_index; // a maneuver in force is held, not the autopilot
+  const note = dp === undefined ? `No decision point ahead: the CAS ${holding ? "holds its maneuver" : "follows the autopilot"}.`
     : !state.explanations ? "Explanations hidden (press E or the button above to show them); the decision stays open."
       : explainer.error ? `No explanation: ${explainer.error}` : explanation ? null : "Explaining…";
   actions.render({ stamp, rows: actionRows(explanation, display), headingDeg: run.ownNav(dp ?? t).headingDeg, note });

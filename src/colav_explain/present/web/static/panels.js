@@ -65,7 +65,9 @@ export class DecisionHead {
     this.el.cog.textContent = bearing(nav.cogDeg);
     this.el.sog.textContent = speed(nav.sogMps);
     this.el.rot.textContent = rateOfTurn(nav.rotDegPerMin);
-    this.el.countdown.textContent = dp === undefined ? "none ahead: the CAS follows the autopilot"
+    const holding = inForce.chosen_index !== inForce.nominal_index;
+    this.el.countdown.textContent = dp === undefined
+      ? `none ahead: the CAS ${holding ? "holds its maneuver" : "follows the autopilot"}`
       : `t = ${dp} s · ${countdown(dp - time)}`;
     if (stamp === this._stamp) return;
     this._stamp = stamp;

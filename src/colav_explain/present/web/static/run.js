@@ -16,11 +16,11 @@ export function lerpAngle(a, b, f) {
   return (((a + d * f) % 360) + 360) % 360;
 }
 
-/** Linear interpolation of a polyline {north_m, east_m} sampled at `times` (seconds), at time `t`. */
+/** Linear interpolation of a polyline {north_m, east_m} sampled at `times` (seconds), at time `t`; beyond the
+ * last sample, straight on along the last segment (the planner's tail: a CPA may lie past the horizon). */
 export function pointAt(track, times, t) {
   const n = times.length;
-  if (t <= times[0]) return [track.north_m[0], track.east_m[0]];
-  if (t >= times[n - 1]) return [track.north_m[n - 1], track.east_m[n - 1]];
+  if (t <= times[0] || n < 2) return [track.north_m[0], track.east_m[0]];
   let i = Math.floor((t - times[0]) / (times[1] - times[0]));
   i = Math.min(Math.max(i, 0), n - 2);
   const f = (t - times[i]) / (times[i + 1] - times[i]);
@@ -187,7 +187,7 @@ export class RunModel {
     for (const line of lines) {
       for (const m of line.measures.targets) {
         const pred = plan.targets_prediction.find((p) => p.id === m.id);
-        if (!pred || !relevant.has(m.id) || !(m.tcpa_s >= 0) || m.tcpa_s > times[times.length - 1]) continue;
+        if (!pred || !relevant.has(m.id) || !(m.tcpa_s >= 0)) continue;
         cpas.push({ role: line.role, targetId: m.id, cpa: m.cpa_m, own: pointAt(line.trajectory, times, m.tcpa_s), target: pointAt(pred, times, m.tcpa_s) });
       }
     }
