@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pyarrow.parquet as pq
 import pytest
-from batchtools import CROSSING, HEAD_ON, write_scenario
+from batchtools import CROSSING, HEAD_ON, scenario_doc, write_scenario
 
 from colav_explain.batch.outcome import summarise
 from colav_explain.batch.runner import JOURNAL, read_journal, run_batch
@@ -232,3 +232,33 @@ def test_a_collision_keeps_its_full_run_document(tmp_path):
     doc = json.loads(gzip.decompress((result.out_dir / crash["full_run"]).read_bytes()))
     assert doc["metrics"]["collision"] is True and doc["scenario_id"] == "crash"
     assert result.collisions == 1
+
+
+_WARM_UP_THEN_RUN = """
+import json, os, sys
+from pathlib import Path
+from colav_explain.batch.outcome import summarise, warm_up
+from colav_explain.scenario.generate import generate
+from colav_explain.scenario.io import parse_scenario
+cache = Path(os.environ["NUMBA_CACHE_DIR"])
+def files():
+    return sorted(str(p.relative_to(cache)) for p in cache.rglob("*") if p.is_file())
+warm_up()
+after_warm_up = files()
+docs = [json.loads(a) for a in sys.argv[1:]] + [dict(generate("crossing-give-way", 1, 3, "ferry")[0], duration_s=150.0)]
+for doc in docs:
+    summarise(parse_scenario(doc, doc["id"]))
+print(json.dumps({"after_warm_up": after_warm_up, "after_runs": files()}))
+"""
+
+
+def test_warm_up_compiles_every_kernel_a_task_runs(tmp_path):
+    """With an empty numba cache, warm_up fills it: tasks run after it compile (and write) nothing more."""
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba"),
+           "PYTHONPATH": os.pathsep.join([str(REPO / "src"), os.environ.get("PYTHONPATH", "")])}
+    docs = [json.dumps(scenario_doc(name, geometry)) for name, geometry in (("h", HEAD_ON), ("c", CROSSING))]
+    done = subprocess.run([sys.executable, "-c", _WARM_UP_THEN_RUN, *docs], env=env, capture_output=True, text=True,
+                          check=True)
+    files = json.loads(done.stdout)
+    assert any(f.endswith(".nbc") for f in files["after_warm_up"])
+    assert files["after_runs"] == files["after_warm_up"]

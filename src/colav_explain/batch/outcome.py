@@ -21,6 +21,8 @@ from colav_explain.planner import encounter as enc
 from colav_explain.planner.encounter import classify
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.sbmpc import PlanResult
+from colav_explain.scenario.generate import generate
+from colav_explain.scenario.io import parse_scenario
 from colav_explain.scenario.model import Scenario
 from colav_explain.sim.guidance import leg_coordinates
 from colav_explain.sim.world import World
@@ -71,9 +73,8 @@ class _Recorder:
     """Collects the trajectories and plan digests of a run through ``simulate``'s callbacks."""
 
     n_targets: int
-    times_s: list[float] = field(default_factory=list)
-    own: list[tuple[float, float, float, float]] = field(default_factory=list)
-    targets: list[tuple[list[float], list[float], list[float]]] = field(default_factory=list)
+    worlds: list[World] = field(default_factory=list)
+    """The world at every time step (immutable, shared with the loop: no copy is made while it runs)."""
     plans: list[_PlanDigest] = field(default_factory=list)
     decisions: list[tuple[float, bool, bool, bool]] = field(default_factory=list)
     changes: int = 0
@@ -82,10 +83,7 @@ class _Recorder:
     _clock: float = field(default_factory=time.perf_counter)
 
     def on_step(self, world: World) -> None:
-        o, t = world.own, world.targets
-        self.times_s.append(world.time_s)
-        self.own.append((o.north_m, o.east_m, o.course_rad, o.speed_mps))
-        self.targets.append((t.north_m.tolist(), t.east_m.tolist(), t.course_rad.tolist()))
+        self.worlds.append(world)
         self._clock = time.perf_counter()
 
     def on_plan(self, before: LoopState, result: PlanResult) -> None:
@@ -105,10 +103,14 @@ class _Recorder:
 
     def arrays(self) -> dict[str, np.ndarray]:
         """Own (T,) and target (M, T) time series."""
-        own = np.array(self.own).T
-        tg = np.array(self.targets, dtype=float).reshape(len(self.times_s), 3, self.n_targets).transpose(1, 2, 0)
-        return {"t": np.array(self.times_s), "on": own[0], "oe": own[1], "oc": own[2], "ou": own[3],
-                "tn": tg[0], "te": tg[1], "tc": tg[2]}
+        ws = self.worlds
+        own = np.array([(w.own.north_m, w.own.east_m, w.own.course_rad, w.own.speed_mps) for w in ws]).T
+
+        def targets(attr: str) -> np.ndarray:
+            return np.array([getattr(w.targets, attr) for w in ws], dtype=float).reshape(len(ws), self.n_targets).T
+
+        return {"t": np.array([w.time_s for w in ws]), "on": own[0], "oe": own[1], "oc": own[2], "ou": own[3],
+                "tn": targets("north_m"), "te": targets("east_m"), "tc": targets("course_rad")}
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -139,6 +141,19 @@ def _direction(course_offset_rad: float, speed_factor: float) -> str:
     turn = "starboard" if course_offset_rad > 1e-9 else "port" if course_offset_rad < -1e-9 else ""
     slow = "stop" if speed_factor == 0.0 else "slow" if speed_factor < 1.0 else ""
     return " and ".join(w for w in (turn, slow) if w) or "none"
+
+
+def warm_up() -> None:
+    """Compile the kernels a task runs (or load them from numba's on-disk cache) in this process.
+
+    A batch calls it once before its local worker processes start, so that a cold cache is compiled once
+    (about 8 s of CPU) and written, rather than by every worker at once; each worker then loads it (0.4 s).
+    """
+    scenario = parse_scenario(generate("multi", 1, 0)[0], "<warm-up>")
+    params = build_params(scenario)
+    end, _ = simulate(initial_state(scenario), params, scenario.time_step_s, params.period_s)
+    own = end.world.own
+    leg_coordinates(own.route, own.north_m, own.east_m, own.leg_index)
 
 
 def summarise(scenario: Scenario, score_params: ScoreParams = DEFAULT_SCORE_PARAMS) -> Outcome:
@@ -222,11 +237,12 @@ def _compact(scenario: Scenario, params: SbmpcParams, rec: _Recorder, a: dict[st
                           "situations": [enc.SITUATIONS[c] for c in p.situations]})
 
     def r(values: np.ndarray, nd: int) -> list[float]:
-        return [float(v) for v in np.round(values, nd)]
+        rounded: list[float] = np.round(values, nd).tolist()
+        return rounded
 
     return {
         "format": "colav-explain compact run", "format_version": 1, "scenario_id": scenario.id,
-        "time_step_s": scenario.time_step_s, "t0_s": 0.0, "n_samples": len(rec.times_s),
+        "time_step_s": scenario.time_step_s, "t0_s": 0.0, "n_samples": len(rec.worlds),
         "own_ship": {"model": scenario.own_ship.model, "north_m": r(a["on"], 1), "east_m": r(a["oe"], 1),
                      "course_deg": [round(course_deg_0_360(float(c)), 1) for c in a["oc"]], "speed_mps": r(a["ou"], 2)},
         "targets": [{"id": spec.id, "north_m": r(a["tn"][i], 1), "east_m": r(a["te"][i], 1)}

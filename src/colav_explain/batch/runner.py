@@ -21,6 +21,7 @@ from typing import Any
 
 from colav_explain.batch.executors import describe, open_executor
 from colav_explain.batch.manifest import write_manifest
+from colav_explain.batch.outcome import warm_up
 from colav_explain.batch.tables import write_tables
 from colav_explain.batch.tasks import Document, Files, Task, file_digest, read_text, run_task
 from colav_explain.errors import ColavError, InputError, Problem
@@ -184,6 +185,8 @@ def run_batch(inputs: Iterable[str], out_dir: str | Path, workers: int | None = 
     bar = _progress(len(tasks), len(tasks) - len(todo), quiet)
     try:
         if todo:
+            if (workers > 1 and len(todo) > 1 and dask is None) or dask == "local":
+                warm_up()  # local workers share this machine's numba cache: fill it once, before they start
             with open_executor(min(workers, len(todo)) if dask is None else workers, dask) as (executor, slots), \
                     (out / JOURNAL).open("a", encoding="utf-8") as journal:
                 _run_all(executor, slots, todo, out, keep_runs, document, journal, bar)

@@ -61,9 +61,13 @@ def file_digest(source: str) -> str:
 
 
 def gzip_json(document: dict[str, Any]) -> bytes:
-    """Compact JSON, gzip-compressed (mtime 0, so identical documents give identical bytes)."""
+    """Compact JSON, gzip-compressed (mtime 0, so identical documents give identical bytes).
+
+    Level 1: about 10 % larger than level 6 and five times faster (for a four-target ferry run, 4 ms
+    against 22 ms of a task's 1.2 s).
+    """
     text = json.dumps(document, separators=(",", ":"), allow_nan=False)
-    return gzip.compress(text.encode(), compresslevel=6, mtime=0)
+    return gzip.compress(text.encode(), compresslevel=1, mtime=0)
 
 
 Files = dict[str, bytes]
