@@ -9,7 +9,7 @@ invariants), so the memory of a task stays bounded whatever the length of the ru
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -151,9 +151,8 @@ def warm_up() -> None:
     """
     scenario = parse_scenario(generate("multi", 1, 0)[0], "<warm-up>")
     params = build_params(scenario)
-    end, _ = simulate(initial_state(scenario), params, scenario.time_step_s, params.period_s)
-    own = end.world.own
-    leg_coordinates(own.route, own.north_m, own.east_m, own.leg_index)
+    simulate(initial_state(scenario), params, scenario.time_step_s, params.period_s)  # plans even when inactive
+    summarise(replace(scenario, duration_s=2 * params.period_s))  # and the rest of a task, kernels and all
 
 
 def summarise(scenario: Scenario, score_params: ScoreParams = DEFAULT_SCORE_PARAMS) -> Outcome:
