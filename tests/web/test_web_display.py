@@ -122,7 +122,7 @@ def test_pure_functions_in_the_browser(shared: Any, live: LiveServer) -> None:
           planAt: [-1, 4.99, 5, 99].map((t) => run.planIndexAt(plans, t)),
           since: run.inForceSince(plans, 2).time_s,
           point: run.pointAt({ north_m: [0, 10, 30], east_m: [0, -10, 10] }, [0, 5, 10], 7.5),
-          clamped: run.pointAt({ north_m: [0, 10], east_m: [0, 10] }, [0, 5], 9),
+          beyond: run.pointAt({ north_m: [0, 10], east_m: [0, 10] }, [0, 5], 9),
           angles: [run.lerpAngle(350, 10, 0.5), run.lerpAngle(10, 350, 0.25), run.lerpAngle(90, 270, 0)],
           overlap,
           note: f.targetNote({ assessed: false, hazard_only: true, tcpa_s: 50, range_m: 900 }, 95, 1500, 'm'),
@@ -144,7 +144,7 @@ def test_pure_functions_in_the_browser(shared: Any, live: LiveServer) -> None:
     assert r["dps"] == [5, 15, 25]  # a start and each change of maneuver; holding it or returning is none
     assert r["pending"] == [5, 5, 15, None]
     assert r["planAt"] == [0, 0, 1, 5] and r["since"] == 5
-    assert r["point"] == [20, 0] and r["clamped"] == [10, 10]
+    assert r["point"] == [20, 0] and r["beyond"] == [18, 18]  # straight on past the last sample
     assert r["angles"] == [0, 5, 90]
     assert not r["overlap"]
     assert r["note"] == "not yet assessed by the CAS — passes 95 m on the proposed maneuver"
@@ -166,7 +166,6 @@ def test_every_cpa_relevant_target_has_marks_and_a_reason(shared: Any, live: Liv
     state = page.evaluate("(() => { const s = window.__xai.state(); return {e: s.explanation, pi: s.planIndex}; })()")
     e = state["e"]
     assert e["decision_time_s"] == dps[0]
-    horizon = doc["plans"][e["plan_index"]]["prediction_time_s"][-1]
     in_force = doc["plans"][state["pi"]]["situations"]
     dp_plan = doc["plans"][e["plan_index"]]["situations"]
     relevant = {s["target_id"] for s in dp_plan if s["assessed"] or s["hazard_only"]}
@@ -175,7 +174,7 @@ def test_every_cpa_relevant_target_has_marks_and_a_reason(shared: Any, live: Liv
     for line in [e["fact"], *e["foils"]]:
         role = "fact" if line is e["fact"] else line["role"]
         for m in line["measures"]["targets"]:
-            if m["id"] in relevant and 0 <= m["tcpa_s"] <= horizon:
+            if m["id"] in relevant and m["tcpa_s"] >= 0:  # a CPA past the horizon is marked on the tail too
                 assert page.locator(tid(f"cpa-{role}-{m['id']}")).count() == 1, (role, m["id"])
                 marked += 1
     assert marked >= len(relevant)
