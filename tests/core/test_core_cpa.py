@@ -30,7 +30,7 @@ def test_cpa_matches_dense_rollout(pn, pe, vn, ve):
     speed = math.hypot(vn, ve)
     d_cf, t_cf = (float(x) for x in cpa_tcpa(pn, pe, vn, ve))
     rng = math.hypot(pn, pe)
-    if speed < 1e-6:
+    if vn * vn + ve * ve <= 1e-12:  # the implementation's "not moving" (|v| <= 1 µm/s, exactly at 1e-6 too)
         assert t_cf == 0.0
         assert d_cf == pytest.approx(rng, abs=1e-9)
         return
