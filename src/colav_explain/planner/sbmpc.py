@@ -253,14 +253,14 @@ def _stand_on_stages(observation: Observation, encounter: Encounter, assessed: N
     return readonly(out, np.int64)
 
 
-def _with_tail(m: Measures, counted: NDArray[np.bool_]) -> Measures:
-    """The hazard of the ``counted`` targets, with the straight-line tail beyond the horizon where that is larger.
+def _with_tail(m: Measures) -> Measures:
+    """Every target's hazard, with the straight-line tail beyond the horizon where that is larger.
 
-    The planner counts every target's tail once some target is in play (COLREG-assessed, inside d_safe,i within
-    the horizon for some candidate, or held in play): whether it acts is still decided within the horizon, but
-    a candidate that merely postpones a closest approach past the horizon is no longer clear (``planner.cpa``).
+    The planner counts the tails once some target is in play (COLREG-assessed, inside d_safe,i within the horizon
+    for some candidate, or held in play): whether it acts is still decided within the horizon, but a candidate
+    that merely postpones a closest approach past the horizon is no longer clear (``planner.cpa``).
     """
-    tail = counted[None, :] & (m.tail_hazard > m.hazard)
+    tail = m.tail_hazard > m.hazard
     if not tail.any():
         return m
     hazard = np.where(tail, m.tail_hazard, m.hazard)
@@ -324,8 +324,7 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     def with_tails(m: Measures, cost_stage: NDArray[np.int64]) -> Measures:
         # once the planner acts, it weighs every target's whole passing, the tail included
         in_play = assessed | (m.hazard > 0.0).any(axis=0) | held_in_play
-        return _stand_on_hazard(_with_tail(m, readonly(np.full(tg.count, bool(in_play.any())), bool)), cost_stage,
-                                keep)
+        return _stand_on_hazard(_with_tail(m) if in_play.any() else m, cost_stage, keep)
 
     # Rule 17(a)(i) binds only while the own ship is stand-on to every target it answers: a give-way duty to
     # another assessed target, a stand-on target past 17(a)(i), or a hazard from another target that keeping
