@@ -140,14 +140,15 @@ def test_collision_term_zero_exactly_when_predicted_track_stays_outside_safety_d
     assert p.costs["collision"][p.nominal_index] > 0.0
 
 
-def test_colregs_head_on_port_turn_costs_kappa_starboard_port_to_port_costs_nothing(observation_of):
+def test_colregs_head_on_port_turn_costs_kappa_against_starboard_port_to_port_costs_nothing(observation_of):
+    # Rule 14(a): a port turn or a starboard-to-starboard passing works against the other ship's starboard turn
     p = plan(head_on(observation_of), NOMINAL_MEMORY, PARAMS)
     assert p.encounter.situation[0] == 1  # head-on
     port_to_port = 0
     for k in range(p.n_candidates):
         chi = float(p.course_offsets_rad[k])
         if chi < 0 and float(p.measures.cpa_m[k, 0]) < PARAMS.d_close_m:
-            assert p.costs["colregs"][k] == PARAMS.kappa, k
+            assert p.costs["colregs"][k] == PARAMS.kappa_against, k
         # a stopped ship (P = 0) has no passing side to speak of; judge the moving candidates
         if chi > 0 and float(p.speed_factors[k]) > 0 and passing_side(p, k, 0) < 0:
             assert p.costs["colregs"][k] == 0.0, k
@@ -156,10 +157,10 @@ def test_colregs_head_on_port_turn_costs_kappa_starboard_port_to_port_costs_noth
     k30 = p.candidate_index(math.radians(30.0), 1.0)
     assert passing_side(p, k30, 0) == -1 and p.costs["colregs"][k30] == 0.0
     kp30 = p.candidate_index(math.radians(-30.0), 1.0)
-    assert p.costs["colregs"][kp30] == PARAMS.kappa
+    assert p.costs["colregs"][kp30] == PARAMS.kappa_against
     # holding on, the target (20 m to starboard) passes starboard to starboard: a Rule 14 violation
     assert passing_side(p, p.nominal_index, 0) == 1
-    assert p.costs["colregs"][p.nominal_index] == PARAMS.kappa
+    assert p.costs["colregs"][p.nominal_index] == PARAMS.kappa_against
 
 
 def test_colregs_crossing_give_way_port_turn_and_crossing_ahead(observation_of):
@@ -186,7 +187,7 @@ def test_colregs_stand_on_only_port_turns_violate_rule_17c(observation_of):
         if chi >= 0:
             assert p.costs["colregs"][k] == 0.0, k
         elif float(p.measures.cpa_m[k, 0]) < PARAMS.d_close_m:
-            assert p.costs["colregs"][k] == PARAMS.kappa, k
+            assert p.costs["colregs"][k] == PARAMS.kappa_against, k  # 17(c) works against the give-way's action
 
 
 # ---------------------------------------------------------------- every plan of a run
@@ -211,7 +212,10 @@ def _check_plan_sums(p):
     np.testing.assert_array_equal(p.costs["speed_deviation"], costs.speed_deviation_cost(p.speed_factors, p.params))
     np.testing.assert_array_equal(p.costs["course_deviation"],
                                   costs.course_deviation_cost(p.course_offsets_rad, p.params))
-    assert set(np.unique(p.costs["colregs"])) <= {0.0, p.params.kappa}
+    # the COLREG term is a sum over targets of κ or kappa_against
+    n = p.observation.targets.count
+    sums = {a * p.params.kappa + b * p.params.kappa_against for a in range(n + 1) for b in range(n + 1 - a)}
+    assert set(np.unique(p.costs["colregs"])) <= sums
     assert set(np.unique(p.costs["transition"])) <= {0.0, p.params.kappa_tc}
 
 

@@ -29,9 +29,13 @@ def test_stand_on_keeps_course_and_speed_at_17a_i(observation_of):
     assert p.encounter.situation.tolist() == [enc.CROSSING_STAND_ON]
     assert enc.STAND_ON_STAGES[int(p.stand_on_stage[0])] == "17(a)(i)"
     assert p.chosen_index == p.nominal_index
-    moving = (p.course_offsets_rad != 0.0) | (p.speed_factors != 1.0)
+    moving = ((p.course_offsets_rad != 0.0) | (p.speed_factors != 1.0)) & (p.course_offsets_rad >= 0.0)
     assert np.all(p.measures.violation[moving, 0] == costs.VIOLATION_STAND_ON_ACTION)
     assert np.all(p.costs["colregs"][moving] == PARAMS.kappa)
+    # a port turn breaks 17(c) as well, the graver rule (it works against the give-way vessel's starboard turn)
+    port = p.course_offsets_rad < 0.0
+    assert np.all(p.measures.violation[port, 0] == costs.VIOLATION_PORT_TURN)
+    assert np.all(p.costs["colregs"][port] == PARAMS.kappa_against)
     assert p.measures.violation[p.nominal_index, 0] == costs.NO_VIOLATION
     # the straight-line collision course is the give-way vessel's to resolve: standing on costs no hazard
     assert p.costs["collision"][p.nominal_index] == 0.0

@@ -5,10 +5,11 @@ Cost terms (costs are minimised; every term is ≥ 0):
 - ``collision`` f_DO = max_i max_t C_i(t) R_i(t), R = (d_safe,i / d)^q / t^p where d ≤ d_safe,i, else 0;
   C = K_coll max(|v_own − v_i|, U_ref)² (Johansen et al. 2016, with d_safe,i in the numerator; the floor
   keeps a close pass at a low relative speed, as in overtaking, from looking cheap).
-- ``colregs`` f_CLRG = κ if the candidate violates the rule of any assessed target (head-on: passing
-  starboard to starboard or turning to port; crossing give-way: crossing ahead or turning to port;
-  stand-on: manoeuvring at all while Rule 17(a)(i) applies, turning to port for a vessel on the port side,
-  Rule 17(c)), else 0.
+- ``colregs`` f_CLRG = the sum over assessed targets of the weight of the rule the candidate breaks towards
+  each (head-on: passing starboard to starboard or turning to port; crossing give-way: crossing ahead or
+  turning to port; stand-on: manoeuvring at all while Rule 17(a)(i) applies, turning to port for a vessel on
+  the port side, Rule 17(c)): ``kappa_against`` for a turn against the other vessel's expected action (Rule
+  14(a), 17(c)), κ for any other (:func:`violation_weights`).
 - ``transition`` f_Trans = κ_TC if any relevant target triggers a Hagen et al. 2018 transition:
   switching sides while overtaking or being overtaken, a port move in a starboard crossing, a head-on
   target moving from port to starboard.
@@ -122,10 +123,11 @@ def _rules(cpa: Array, side: NDArray[np.int64], crosses_ahead: NDArray[np.bool_]
                 v = VIOLATION_PORT_TURN
             if give_way and crosses_ahead[k, i]:
                 v = VIOLATION_CROSSING_AHEAD
-            if stand_on and port_turn:
-                v = VIOLATION_PORT_TURN
             if keep and maneuvering[k]:
                 v = VIOLATION_STAND_ON_ACTION
+            # a port turn for a vessel on the port side breaks 17(c) at every stage, the graver rule at 17(a)(i)
+            if stand_on and port_turn:
+                v = VIOLATION_PORT_TURN
             # on a collision course the passing side and "ahead" are undefined: not keeping clear is the violation
             colliding = cpa[k, i] < contact_m[i]
             if (head_on or give_way) and colliding:
@@ -181,9 +183,28 @@ def collision_cost(m: Measures) -> Array:
     return m.hazard.max(axis=1, initial=0.0)
 
 
-def colregs_cost(m: Measures, params: SbmpcParams) -> Array:
-    """f_CLRG = κ when the candidate violates any assessed target's COLREG rule."""
-    return params.kappa * (m.violation != NO_VIOLATION).any(axis=1)
+def violation_weights(m: Measures, situation: NDArray[np.int64], params: SbmpcParams) -> Array:
+    """(k, i) COLREG penalty of each candidate's violation towards each target (0 when none).
+
+    ``kappa_against`` for a turn against the other vessel's expected action — in a head-on a port turn or a
+    starboard-to-starboard passing (Rule 14(a): each alters to starboard), a port turn of the stand-on vessel
+    for a vessel on her port side (Rule 17(c)) — since the other vessel's own action (to starboard) then closes
+    the two ships instead of opening them; κ for any other (crossing ahead, a port turn in a give-way crossing,
+    manoeuvring at 17(a)(i), standing on into a collision, which the collision term weighs anyway).
+    """
+    v = m.violation
+    port_turn_against = (v == VIOLATION_PORT_TURN) & (situation != enc.CROSSING_GIVE_WAY)[None, :]
+    against = (v == VIOLATION_STARBOARD_PASSING) | port_turn_against
+    return np.where(v == NO_VIOLATION, 0.0, np.where(against, params.kappa_against, params.kappa))
+
+
+def colregs_cost(m: Measures, situation: NDArray[np.int64], params: SbmpcParams) -> Array:
+    """f_CLRG: the sum over targets of the weight of the rule broken towards each (:func:`violation_weights`).
+
+    Summed, not the largest: in a multi-vessel encounter where every alteration breaks some rule, a candidate
+    that breaks the rule towards one more vessel must still cost more.
+    """
+    return violation_weights(m, situation, params).sum(axis=1)
 
 
 def transition_cost(m: Measures, params: SbmpcParams) -> Array:

@@ -54,7 +54,11 @@ class SbmpcParams:
     q_exponent: float = 4.0
     """q in R = (d_safe,i / d)^q / t^p."""
     kappa: float = 3.0
-    """κ, the COLREG violation weight (Hagen 2016: 3)."""
+    """κ, the COLREG violation weight per target (Hagen 2016: 3)."""
+    kappa_against: float = 9.0
+    """The COLREG weight per target of a turn against the other vessel's expected action: a port turn or a
+    starboard-to-starboard passing in a head-on (Rule 14(a)), a port turn of the stand-on vessel for a vessel on
+    her port side (Rule 17(c)); 3 κ, so that breaking one such rule costs more than two ordinary ones."""
     kappa_tc: float = 20.0
     """κ_TC, the transitional cost weight (Tengesdal's PSB-MPC, after Hagen et al. 2018: 20)."""
     k_p: float = 4.0
@@ -170,7 +174,7 @@ _RANGES: dict[str, tuple[float, float, bool]] = {
     "stand_on_must_act_tcpa_s": (0.0, lim.MAX_HORIZON_S, False),
     "risk_time_s": (0.0, lim.MAX_HORIZON_S, False), "hold_s": (0.0, lim.MAX_HORIZON_S, True),
     "min_alteration_rad": (0.0, _A, True), "target_domain_lengths": (0.0, lim.MAX_EXPONENT, True),
-    **{name: (0.0, lim.MAX_WEIGHT, True) for name in ("k_coll", "kappa", "kappa_tc", "k_p", "k_chi_starboard",
+    **{name: (0.0, lim.MAX_WEIGHT, True) for name in ("k_coll", "kappa", "kappa_against", "kappa_tc", "k_p", "k_chi_starboard",
                                                        "k_chi_port", "k_dp", "k_dchi_starboard", "k_dchi_port",
                                                        "switch_cost", "recent_switch_cost")},
 }

@@ -354,7 +354,7 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     switch = params.recent_switch_cost if recent else params.switch_cost
     terms = {
         "collision": costs.collision_cost(m),
-        "colregs": costs.colregs_cost(m, params),
+        "colregs": costs.colregs_cost(m, encounter.situation, params),
         "transition": costs.transition_cost(m, params),
         "speed_deviation": costs.speed_deviation_cost(factors, params),
         "course_deviation": costs.course_deviation_cost(offsets, params),

@@ -1,0 +1,89 @@
+"""The ranked COLREG term, against the COLREG table."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from colav_explain.planner import cost as costs
+from colav_explain.planner import encounter as enc
+from colav_explain.planner.params import SbmpcParams
+from colav_explain.planner.sbmpc import NOMINAL_MEMORY, plan
+
+PARAMS = SbmpcParams()
+U = 8.0
+AGAINST = {
+    # a turn against the other vessel's expected action (to starboard): Rule 14(a) and Rule 17(c)
+    (enc.HEAD_ON, costs.VIOLATION_PORT_TURN), (enc.HEAD_ON, costs.VIOLATION_STARBOARD_PASSING),
+    (enc.CROSSING_STAND_ON, costs.VIOLATION_PORT_TURN), (enc.OVERTAKEN, costs.VIOLATION_PORT_TURN),
+}
+"""(situation, violation) pairs weighted ``kappa_against``; every other violation weighs κ (COLREG Rules 14-17)."""
+
+
+def port_crosser(tcpa_s: float, tid: str = "TS2") -> tuple[str, float, float, float, float]:
+    """A crosser from port at right angles reaching (U t, 0) with the own ship after ``tcpa_s``."""
+    d = U * tcpa_s
+    return (tid, d, -d, 90.0, U)
+
+
+def starboard_crosser(tcpa_s: float, tid: str = "TS1") -> tuple[str, float, float, float, float]:
+    """A crosser from starboard at right angles reaching (U t, 0) with the own ship after ``tcpa_s``."""
+    d = U * tcpa_s
+    return (tid, d, d, 270.0, U)
+
+
+def table_weights(p) -> np.ndarray:
+    """The COLREG penalty per candidate and target from the table above, independent of ``cost.py``."""
+    out = np.zeros(p.measures.violation.shape)
+    for k, i in np.ndindex(out.shape):
+        v, sit = int(p.measures.violation[k, i]), int(p.encounter.situation[i])
+        if v:
+            out[k, i] = PARAMS.kappa_against if (sit, v) in AGAINST else PARAMS.kappa
+    return out
+
+
+CASES = {
+    "head-on": [("TS1", 900.0, 20.0, 180.0, U)],
+    "give-way": [starboard_crosser(87.5)],
+    "stand-on at 17(a)(ii)": [port_crosser(PARAMS.stand_on_may_act_tcpa_s - 5.0)],
+    "head-on and a port crosser": [("TS1", 1200.0, -30.0, 180.0, U), port_crosser(PARAMS.stand_on_may_act_tcpa_s)],
+    "give-way and a port crosser": [starboard_crosser(90.0), port_crosser(80.0)],
+}
+
+
+def test_each_violation_weighs_by_the_colreg_table_and_the_term_sums_over_targets(observation_of):
+    seen = set()
+    for name, targets in CASES.items():
+        p = plan(observation_of((0.0, 0.0, 0.0, U), targets), NOMINAL_MEMORY, PARAMS)
+        expected = table_weights(p)
+        np.testing.assert_array_equal(p.costs["colregs"], expected.sum(axis=1), err_msg=name)
+        seen |= {(int(p.encounter.situation[i]), int(p.measures.violation[k, i]))
+                 for k, i in np.ndindex(expected.shape) if p.measures.violation[k, i]}
+        if p.observation.targets.count > 1:  # breaking the rule towards two vessels costs both
+            both = (p.measures.violation != 0).all(axis=1)
+            assert both.any(), name
+            assert np.all(p.costs["colregs"][both] > max(PARAMS.kappa, PARAMS.kappa_against)), name
+    # the cases exercise both weights
+    assert seen & AGAINST and seen - AGAINST
+
+
+def test_a_port_turn_of_the_stand_on_vessel_at_17a_i_is_judged_under_17c(observation_of):
+    p = plan(observation_of((0.0, 0.0, 0.0, U), [port_crosser(200.0)]), NOMINAL_MEMORY, PARAMS)
+    assert int(p.stand_on_stage[0]) == enc.STAND_ON_KEEP
+    port = p.course_offsets_rad < 0.0
+    assert np.all(p.measures.violation[port, 0] == costs.VIOLATION_PORT_TURN)
+    assert np.all(p.costs["colregs"][port] == PARAMS.kappa_against)
+    moving_starboard = ~port & ((p.course_offsets_rad != 0.0) | (p.speed_factors != 1.0))
+    assert np.all(p.measures.violation[moving_starboard, 0] == costs.VIOLATION_STAND_ON_ACTION)
+
+
+def test_with_a_head_on_vessel_and_a_port_crosser_the_ship_turns_to_starboard_or_slows(observation_of):
+    # every alteration breaks some rule towards one of them: the planner must not pass the head-on vessel
+    # starboard to starboard nor turn to port for the vessel on its port side (Rules 14(a), 17(c))
+    for ahead_east_m in (-60.0, -30.0, 30.0):
+        obs = observation_of((0.0, 0.0, 0.0, U), [("TS1", 1200.0, ahead_east_m, 180.0, U),
+                                                  port_crosser(PARAMS.stand_on_may_act_tcpa_s)])
+        p = plan(obs, NOMINAL_MEMORY, PARAMS)
+        k = p.chosen_index
+        assert p.maneuvers
+        assert p.chosen_course_offset_rad >= 0.0, ahead_east_m
+        assert p.measures.violation[k, 0] != costs.VIOLATION_STARBOARD_PASSING, ahead_east_m
