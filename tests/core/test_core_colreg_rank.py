@@ -1,4 +1,4 @@
-"""The ranked COLREG term, against the COLREG table."""
+"""The ranked COLREG term and the passed-target hysteresis, against the COLREG table."""
 
 from __future__ import annotations
 
@@ -7,7 +7,7 @@ import numpy as np
 from colav_explain.planner import cost as costs
 from colav_explain.planner import encounter as enc
 from colav_explain.planner.params import SbmpcParams
-from colav_explain.planner.sbmpc import NOMINAL_MEMORY, plan
+from colav_explain.planner.sbmpc import NOMINAL_MEMORY, PlannerMemory, plan
 
 PARAMS = SbmpcParams()
 U = 8.0
@@ -87,3 +87,33 @@ def test_with_a_head_on_vessel_and_a_port_crosser_the_ship_turns_to_starboard_or
         assert p.maneuvers
         assert p.chosen_course_offset_rad >= 0.0, ahead_east_m
         assert p.measures.violation[k, 0] != costs.VIOLATION_STARBOARD_PASSING, ahead_east_m
+
+
+def test_a_passed_target_is_not_assessed_again_without_a_new_risk_of_collision(observation_of):
+    # the own ship returns to its route astern of a slower crosser it has passed: it now comes up on the
+    # target's quarter (geometrically "overtaking") with a straight-line CPA inside the Rule 7 ring d_close,i
+    # but outside d_safe,i; Rule 7: no new risk of collision, so no new COLREG situation
+    obs = observation_of((0.0, 0.0, 0.0, U), [("TS1", 300.0, 150.0, 20.0, 4.0)])
+    fresh = plan(obs, NOMINAL_MEMORY, PARAMS)
+    safe = float(fresh.safe_distance_m[0])
+    assert safe < float(fresh.encounter.cpa_m[0]) < safe + PARAMS.d_close_m - PARAMS.d_safe_m
+    assert fresh.assessed[0] and int(fresh.encounter.situation[0]) == enc.OVERTAKING
+    passed = PlannerMemory(passed=("TS1",))
+    after = plan(obs, passed, PARAMS)
+    assert not after.assessed[0]
+    assert after.memory_out.passed == ("TS1",)  # held while it stays a non-risk
+    # a new risk of collision (the track entering d_safe,i) assesses it again, by its present geometry
+    closer = observation_of((0.0, 0.0, 0.0, U), [("TS1", 300.0, 60.0, 20.0, 4.0)])
+    again = plan(closer, passed, PARAMS)
+    assert float(again.encounter.cpa_m[0]) < float(again.safe_distance_m[0])
+    assert again.assessed[0] and int(again.encounter.situation[0]) == enc.OVERTAKING
+    assert again.memory_out.passed == ()
+
+
+def test_a_target_in_play_that_is_passed_is_remembered_as_passed(observation_of):
+    # the target is astern, range opening and outside d_safe,i: passed and clear
+    obs = observation_of((0.0, 0.0, 0.0, U), [("TS1", -400.0, 200.0, 270.0, U)])
+    p = plan(obs, PlannerMemory(in_play=("TS1",)), PARAMS)
+    assert not p.assessed[0]
+    assert p.memory_out.passed == ("TS1",)
+    assert plan(obs, NOMINAL_MEMORY, PARAMS).memory_out.passed == ()

@@ -48,6 +48,11 @@ class PlannerMemory:
     """Ids of the targets assessed or a hazard at the last plan: each stays in play (its hazard counted with the
     tail beyond the horizon, the planner active) until it is passed, so that slowing down or turning away, which
     moves the closest approach past the horizon, does not make it vanish and the planner fall back at once."""
+    passed: tuple[str, ...] = ()
+    """Ids of the targets passed and clear after being in play: such a target is not COLREG-assessed again, into a
+    new situation, unless a new risk of collision develops (its straight-line track entering d_safe,i within
+    ``risk_time_s``, Rule 7); a ship that has passed astern of a crosser and returns to its route is not
+    overtaking it. Its hazard still counts in the collision term like any other target's."""
 
 
 NOMINAL_MEMORY = PlannerMemory()
@@ -162,23 +167,30 @@ def _distances(observation: Observation, params: SbmpcParams) -> tuple[Array, Ar
 
 
 def _encounter(observation: Observation, params: SbmpcParams, contact: Array, safe: Array,
-               memory: PlannerMemory) -> tuple[Encounter, NDArray[np.bool_]]:
-    """The encounter (held situations applied) and the COLREG-assessed targets."""
+               memory: PlannerMemory) -> tuple[Encounter, NDArray[np.bool_], NDArray[np.bool_]]:
+    """The encounter (held situations applied), the COLREG-assessed targets and the passed targets kept from
+    assessment only by the hysteresis (``PlannerMemory.passed``: a Rule 7 risk, but no new one)."""
     own, tg = observation.own, observation.targets
     encounter = classify(own.north_m, own.east_m, own.course_rad, own.speed_mps, tg.north_m, tg.east_m,
                          tg.course_rad, tg.speed_mps, params)
     passed = _passed(encounter, safe)
-    risk = (encounter.tcpa_s > 0.0) & (_entry_time_s(observation, encounter, safe + params.d_close_m
-                                                     - params.d_safe_m) <= params.risk_time_s + enc.TIE_S)
+    closing = encounter.tcpa_s > 0.0
+    risk = closing & (_entry_time_s(observation, encounter, safe + params.d_close_m - params.d_safe_m)
+                      <= params.risk_time_s + enc.TIE_S)
     held = dict(memory.situations)
     was_held = np.array([tid in held for tid in tg.ids], dtype=bool)
-    candidate = (encounter.range_m < params.d_init_m) & ~passed & (risk | was_held)
+    # situation hysteresis: a target passed after being in play needs a new risk of collision (its track entering
+    # d_safe,i itself, not the wider Rule 7 ring) to be assessed again
+    new_risk = closing & (_entry_time_s(observation, encounter, safe) <= params.risk_time_s + enc.TIE_S)
+    was_passed = np.array([tid in memory.passed for tid in tg.ids], dtype=bool)
+    candidate = (encounter.range_m < params.d_init_m) & ~passed & (risk | was_held) & (~was_passed | new_risk)
     codes = encounter.situation.tolist()
     situation = np.array([held.get(tid, 0) or code if candidate[i] else code
                           for i, (tid, code) in enumerate(zip(tg.ids, codes, strict=True))], dtype=np.int64)
     situation.setflags(write=False)
     encounter = replace(encounter, situation=situation)
-    return encounter, readonly(candidate & (situation != enc.NONE), bool)
+    kept_passed = (encounter.range_m < params.d_init_m) & ~passed & risk & was_passed & ~new_risk
+    return encounter, readonly(candidate & (situation != enc.NONE), bool), readonly(kept_passed, bool)
 
 
 def _passed(encounter: Encounter, safe: Array) -> NDArray[np.bool_]:
@@ -232,8 +244,9 @@ def is_active(observation: Observation, params: SbmpcParams, memory: PlannerMemo
     """
     memory = memory or NOMINAL_MEMORY
     contact, safe = _distances(observation, params)
-    encounter, assessed = _encounter(observation, params, contact, safe, memory)
-    return bool(assessed.any() or _recent_change(observation, memory, params)
+    encounter, assessed, kept_passed = _encounter(observation, params, contact, safe, memory)
+    # a passed target kept from assessment only by the memory keeps the planner running, so the memory is kept
+    return bool(assessed.any() or kept_passed.any() or _recent_change(observation, memory, params)
                 or _held_in_play(observation, encounter, safe, memory).any()
                 or _may_come_close(observation, params, safe).any())
 
@@ -293,7 +306,7 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     """Evaluate every candidate behaviour and choose the cheapest (see module docstring)."""
     own, tg = observation.own, observation.targets
     contact, safe = _distances(observation, params)
-    encounter, assessed = _encounter(observation, params, contact, safe, memory)
+    encounter, assessed, _ = _encounter(observation, params, contact, safe, memory)
     stage = _stand_on_stages(observation, encounter, assessed, safe, memory, params)
     vn, ve = tg.velocity()
     offsets, factors = candidate_grid(params)
@@ -374,9 +387,15 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     held_stages = tuple((tid, int(s)) for tid, s, a in zip(tg.ids, stage, assessed, strict=True)
                         if a and s > enc.STAND_ON_KEEP)
     changed = offsets[chosen] != memory_in.course_offset_rad or factors[chosen] != memory_in.speed_factor
+    # passed after being in play (or passed before and not assessed again); kept through an inactive plan
+    gone = _passed(encounter, safe)
+    was_in_play = set(memory.in_play) | set(dict(memory.situations))
+    passed = tuple(tid for tid, a, g in zip(tg.ids, assessed, gone, strict=True)
+                   if not a and (tid in memory.passed or (g and tid in was_in_play)))
     memory_out = PlannerMemory(float(offsets[chosen]), float(factors[chosen]), held, held_stages,
                                observation.time_s if changed else memory_in.changed_at_s,
-                               tuple(tid for tid, a, h in zip(tg.ids, assessed, hazard_only, strict=True) if a or h))
+                               tuple(tid for tid, a, h in zip(tg.ids, assessed, hazard_only, strict=True) if a or h),
+                               passed)
     return PlanResult(
         observation=observation, params=params, active=active, assessed=assessed, hazard_only=hazard_only,
         stand_on_stage=stage,
