@@ -1,13 +1,15 @@
-"""The ranked COLREG term and the passed-target hysteresis, against the COLREG table."""
+"""The ranked COLREG term, the passed-target hysteresis and the costed Rule 17 stage, against the COLREG table."""
 
 from __future__ import annotations
 
 import numpy as np
 
+from colav_explain.explain.api import explain
 from colav_explain.planner import cost as costs
 from colav_explain.planner import encounter as enc
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.sbmpc import NOMINAL_MEMORY, PlannerMemory, plan
+from colav_explain.present.explanation_text import explanation_text
 
 PARAMS = SbmpcParams()
 U = 8.0
@@ -117,3 +119,23 @@ def test_a_target_in_play_that_is_passed_is_remembered_as_passed(observation_of)
     assert not p.assessed[0]
     assert p.memory_out.passed == ("TS1",)
     assert plan(obs, NOMINAL_MEMORY, PARAMS).memory_out.passed == ()
+
+
+def test_17a_i_lifted_by_a_give_way_duty_is_not_said_to_be_strained(observation_of):
+    # give way to TS1 from starboard (TCPA 90 s) while TS2 from port is still at 17(a)(i) (TCPA 250 s):
+    # the own ship acts for TS1 (Rule 15), which lifts 17(a)(i) towards TS2 for the costs and for the words
+    obs = observation_of((0.0, 0.0, 0.0, U), [starboard_crosser(90.0), port_crosser(250.0)])
+    p = plan(obs, NOMINAL_MEMORY, PARAMS)
+    assert [enc.SITUATIONS[int(s)] for s in p.encounter.situation] == ["crossing-give-way", "crossing-stand-on"]
+    assert int(p.stand_on_stage[1]) == enc.STAND_ON_KEEP
+    assert int(p.costed_stand_on_stage[1]) == enc.STAND_ON_NONE
+    assert p.maneuvers and p.chosen_course_offset_rad > 0.0
+    assert p.measures.violation[p.chosen_index, 1] == costs.NO_VIOLATION
+    text = explanation_text(explain(p))
+    assert "17(a)(i) (the stand-on vessel keeps her course and speed) towards TS2" not in text
+    # standing on for TS2 alone, the same alteration is costed as manoeuvring at 17(a)(i)
+    alone = plan(observation_of((0.0, 0.0, 0.0, U), [port_crosser(250.0)]), NOMINAL_MEMORY, PARAMS)
+    assert int(alone.costed_stand_on_stage[0]) == enc.STAND_ON_KEEP
+    k = alone.candidate_index(p.chosen_course_offset_rad, p.chosen_speed_factor)
+    assert alone.measures.violation[k, 0] == costs.VIOLATION_STAND_ON_ACTION
+    assert alone.costs["colregs"][k] == PARAMS.kappa

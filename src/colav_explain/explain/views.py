@@ -60,7 +60,7 @@ class RuleBreak:
     """One of :data:`CLAUSES`."""
     situation: str
     violation: str
-    """The planner's violation label (``cost.VIOLATIONS``), or ``maneuvering`` for a stand-on vessel that acts."""
+    """The planner's violation label (``cost.VIOLATIONS``)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -178,18 +178,18 @@ def _passes(plan: PlanResult, k: int) -> tuple[TargetPass, ...]:
 
 
 def _breaks(plan: PlanResult, k: int) -> tuple[RuleBreak, ...]:
-    """Violations the planner counts, plus manoeuvring as stand-on vessel while Rule 17(a)(i) holds."""
+    """The violations the planner counts, manoeuvring as stand-on vessel at 17(a)(i) among them.
+
+    The codes follow the stage the planner costed (``PlanResult.costed_stand_on_stage``): when a give-way duty
+    or another target's hazard lifted 17(a)(i), acting does not strain it, and holding the maneuver in force is
+    keeping course and speed.
+    """
     m, ids = plan.measures, plan.observation.targets.ids
     out = []
-    acts = k != plan.nominal_index
     for i, tid in enumerate(ids):
-        if not plan.assessed[i]:
-            continue
         code, v = int(plan.encounter.situation[i]), int(m.violation[k, i])
-        if v:
+        if plan.assessed[i] and v:
             out.append(RuleBreak(tid, violation_clause(code, v), enc.SITUATIONS[code], costs.VIOLATIONS[v]))
-        elif acts and int(plan.stand_on_stage[i]) == enc.STAND_ON_KEEP:
-            out.append(RuleBreak(tid, "17(a)(i)", enc.SITUATIONS[code], "maneuvering"))
     return tuple(out)
 
 

@@ -76,6 +76,10 @@ class PlanResult:
     counted in the collision term only."""
     stand_on_stage: NDArray[np.int64]
     """(n_targets,) Rule 17 stage code per target (``encounter.STAND_ON_STAGES``; 0 when not stand-on)."""
+    costed_stand_on_stage: NDArray[np.int64]
+    """(n_targets,) the Rule 17 stage the costs were computed with: ``stand_on_stage``, except that 17(a)(i) is
+    lifted to 0 when the own ship acts anyway (a give-way duty to another target, a stand-on target past 17(a)(i),
+    or keeping course and speed running into another target's hazard); the violation codes follow it."""
     course_ref_rad: float
     """Autopilot (LOS) course reference at the planning time."""
     speed_ref_mps: float
@@ -398,7 +402,7 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
                                passed)
     return PlanResult(
         observation=observation, params=params, active=active, assessed=assessed, hazard_only=hazard_only,
-        stand_on_stage=stage,
+        stand_on_stage=stage, costed_stand_on_stage=cost_stage,
         course_ref_rad=float(course_ref),
         speed_ref_mps=own.route.speed_mps, course_offsets_rad=offsets, speed_factors=factors, costs=terms,
         total_cost=total, chosen_index=chosen, nominal_index=nominal, encounter=encounter, safe_distance_m=safe,

@@ -103,8 +103,7 @@ def _situation_line(s: TargetSituation, params: SbmpcParams) -> str:
 
 
 def _break(b: RuleBreak) -> str:
-    how = "by maneuvering" if b.violation == "maneuvering" else f"by {b.violation}"
-    return f"{w.clause(b.clause)} towards {b.target_id}, {how}"
+    return f"{w.clause(b.clause)} towards {b.target_id}, by {b.violation}"
 
 
 def _headline(e: Explanation) -> str:
