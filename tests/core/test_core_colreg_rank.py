@@ -1,6 +1,9 @@
-"""The ranked COLREG term, the passed-target hysteresis and the costed Rule 17 stage, against the COLREG table."""
+"""The ranked COLREG term, the passed-target hysteresis, the hold after the
+return to the route and the costed Rule 17 stage, against the COLREG table."""
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 
@@ -139,3 +142,16 @@ def test_17a_i_lifted_by_a_give_way_duty_is_not_said_to_be_strained(observation_
     k = alone.candidate_index(p.chosen_course_offset_rad, p.chosen_speed_factor)
     assert alone.measures.violation[k, 0] == costs.VIOLATION_STAND_ON_ACTION
     assert alone.costs["colregs"][k] == PARAMS.kappa
+
+
+def test_the_return_to_the_route_starts_the_hold_time(observation_of):
+    # nothing in play: the planner returns to the route; that is a change of maneuver, so for hold_s after it a
+    # new maneuver pays the recent switching cost (Rule 8: no change hard on the heels of the last)
+    quiet = plan(observation_of((0.0, 0.0, 0.0, U)), PlannerMemory(math.radians(45.0), 1.0, changed_at_s=-100.0),
+                 PARAMS)
+    assert not quiet.active and quiet.chosen_index == quiet.nominal_index
+    assert quiet.memory_out.changed_at_s == 0.0
+    p = plan(observation_of((0.0, 0.0, 0.0, U), [starboard_crosser(150.0)]), quiet.memory_out, PARAMS)
+    assert p.active
+    moved = p.course_offsets_rad != 0.0
+    assert np.all(p.costs["course_change"][moved] >= PARAMS.recent_switch_cost)

@@ -390,7 +390,9 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
                  if a and code)
     held_stages = tuple((tid, int(s)) for tid, s, a in zip(tg.ids, stage, assessed, strict=True)
                         if a and s > enc.STAND_ON_KEEP)
-    changed = offsets[chosen] != memory_in.course_offset_rad or factors[chosen] != memory_in.speed_factor
+    # a change from the offsets in force, the return to the route at an inactive plan included (the hold time then
+    # runs from the return, so a new maneuver does not follow it within hold_s unless collision-grade)
+    changed = offsets[chosen] != memory.course_offset_rad or factors[chosen] != memory.speed_factor
     # passed after being in play (or passed before and not assessed again); kept through an inactive plan
     gone = _passed(encounter, safe)
     was_in_play = set(memory.in_play) | set(dict(memory.situations))
