@@ -1,4 +1,4 @@
-"""The ranked COLREG term, the passed-target hysteresis, the hold after the
+"""The ranked COLREG term, port turns towards hazard-only vessels, the passed-target hysteresis, the hold after the
 return to the route and the costed Rule 17 stage, against the COLREG table."""
 
 from __future__ import annotations
@@ -8,6 +8,7 @@ import math
 import numpy as np
 
 from colav_explain.explain.api import explain
+from colav_explain.explain.views import candidate
 from colav_explain.planner import cost as costs
 from colav_explain.planner import encounter as enc
 from colav_explain.planner.params import SbmpcParams
@@ -142,6 +143,22 @@ def test_17a_i_lifted_by_a_give_way_duty_is_not_said_to_be_strained(observation_
     k = alone.candidate_index(p.chosen_course_offset_rad, p.chosen_speed_factor)
     assert alone.measures.violation[k, 0] == costs.VIOLATION_STAND_ON_ACTION
     assert alone.costs["colregs"][k] == PARAMS.kappa
+
+
+def test_a_port_turn_towards_a_hazard_only_port_side_vessel_breaks_17c(observation_of):
+    # TS1 from starboard is assessed (TCPA 120 s); TS2 from port meets the own ship after 340 s, beyond the Rule 7
+    # window (risk_time_s = 300 s): not assessed, but seen as a hazard (beyond the horizon, once TS1 is in play)
+    obs = observation_of((0.0, 0.0, 0.0, U), [starboard_crosser(120.0), port_crosser(340.0)])
+    p = plan(obs, NOMINAL_MEMORY, PARAMS)
+    assert p.assessed.tolist() == [True, False] and p.hazard_only.tolist() == [False, True]
+    assert int(p.encounter.situation[1]) == enc.CROSSING_STAND_ON
+    port = p.course_offsets_rad < 0.0
+    assert np.all(p.measures.violation[port, 1] == costs.VIOLATION_PORT_TURN)  # Rule 17(c)
+    assert np.all(p.measures.violation[~port, 1] == costs.NO_VIOLATION)  # the other rules wait for Rule 7
+    np.testing.assert_array_equal(p.costs["colregs"], table_weights(p).sum(axis=1))
+    assert p.chosen_course_offset_rad >= 0.0
+    k = p.candidate_index(math.radians(-30.0), 1.0)
+    assert any(b.target_id == "TS2" and b.clause == "17(c)" for b in candidate(p, k).breaks)
 
 
 def test_the_return_to_the_route_starts_the_hold_time(observation_of):

@@ -25,7 +25,7 @@ SB-MPC takes max_i max_t of (C R + κ μ + κ_TC τ) instead; see ``docs/planner
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numba import njit
@@ -176,6 +176,26 @@ def measure(pred: OwnPrediction, targets_north_m: Array, targets_east_m: Array, 
                                    float(params.side_deadband_rad))
     return Measures(*_readonly(cpa, tcpa, side, crosses_ahead, violation, transition, hazard, hazard_time, tail,
                                tail_time))
+
+
+def with_port_turns_against(m: Measures, seen: NDArray[np.bool_], situation: NDArray[np.int64],
+                            relative_bearing_rad: Array, course_offsets_rad: Array) -> Measures:
+    """Port turns towards the ``seen`` targets (hazard-only: not COLREG-assessed) that are head-on or on the port side.
+
+    A port turn for a head-on vessel (Rule 14(a)) or for a crossing or overtaking vessel on the own port side
+    (Rule 17(c)) works against that vessel's own action to starboard whether or not a Rule 7 risk of collision is
+    established yet; a target that some candidate brings inside its safety distance is seen by the planner, so
+    these two rules are judged for it too (the other rules wait for the assessment).
+    """
+    port_side = relative_bearing_rad < 0.0
+    against = seen & ((situation == enc.HEAD_ON) | ((situation == enc.CROSSING_STAND_ON) & port_side)
+                      | ((situation == enc.OVERTAKEN) & port_side))
+    if not against.any():
+        return m
+    port = (course_offsets_rad < 0.0)[:, None] & against[None, :]
+    violation = np.where(port, VIOLATION_PORT_TURN, m.violation)
+    violation.setflags(write=False)
+    return replace(m, violation=violation)
 
 
 def collision_cost(m: Measures) -> Array:
