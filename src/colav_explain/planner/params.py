@@ -174,9 +174,9 @@ _RANGES: dict[str, tuple[float, float, bool]] = {
     "stand_on_must_act_tcpa_s": (0.0, lim.MAX_HORIZON_S, False),
     "risk_time_s": (0.0, lim.MAX_HORIZON_S, False), "hold_s": (0.0, lim.MAX_HORIZON_S, True),
     "min_alteration_rad": (0.0, _A, True), "target_domain_lengths": (0.0, lim.MAX_EXPONENT, True),
-    **{name: (0.0, lim.MAX_WEIGHT, True) for name in ("k_coll", "kappa", "kappa_against", "kappa_tc", "k_p", "k_chi_starboard",
-                                                       "k_chi_port", "k_dp", "k_dchi_starboard", "k_dchi_port",
-                                                       "switch_cost", "recent_switch_cost")},
+    **{name: (0.0, lim.MAX_WEIGHT, True) for name in ("k_coll", "kappa", "kappa_against", "kappa_tc", "k_p",
+                                                       "k_chi_starboard", "k_chi_port", "k_dp", "k_dchi_starboard",
+                                                       "k_dchi_port", "switch_cost", "recent_switch_cost")},
 }
 """Allowed range of each scalar parameter: (low, high, low included); the reasons are in ``scenario.limits``."""
 

@@ -172,8 +172,11 @@ def _distances(observation: Observation, params: SbmpcParams) -> tuple[Array, Ar
 
 def _encounter(observation: Observation, params: SbmpcParams, contact: Array, safe: Array,
                memory: PlannerMemory) -> tuple[Encounter, NDArray[np.bool_], NDArray[np.bool_]]:
-    """The encounter (held situations applied), the COLREG-assessed targets and the passed targets kept from
-    assessment only by the hysteresis (``PlannerMemory.passed``: a Rule 7 risk, but no new one)."""
+    """The encounter (held situations applied), the COLREG-assessed targets and the passed ones held back.
+
+    The third mask marks the passed targets kept from assessment only by the hysteresis (``PlannerMemory.passed``:
+    a Rule 7 risk, but no new one).
+    """
     own, tg = observation.own, observation.targets
     encounter = classify(own.north_m, own.east_m, own.course_rad, own.speed_mps, tg.north_m, tg.east_m,
                          tg.course_rad, tg.speed_mps, params)
