@@ -116,6 +116,21 @@ def test_every_hazard_is_named_and_no_foil_is_the_fact(own, targets, memory):
 
 @SETTINGS
 @given(own_st, st.lists(target, min_size=1, max_size=3), memory_st)
+def test_every_unassessed_target_gets_one_reason_on_every_surface(own, targets, memory):
+    p, doc = planned(own, targets, memory)
+    for i, s in enumerate(doc["situations"]):
+        if s["assessed"]:
+            assert s["unassessed_reason"] is None
+            continue
+        e = p.encounter      # independent truth: the straight-line geometry against the planner's range
+        expected = ("passed" if e.tcpa_s[i] <= 0.0 else "beyond the planner's" if e.range_m[i] >= PARAMS.d_init_m
+                    else "no risk of collision yet")
+        assert s["unassessed_reason"].startswith(expected)
+        assert f"{s['target_id']}: not yet assessed ({s['unassessed_reason']})" in doc["text"]
+
+
+@SETTINGS
+@given(own_st, st.lists(target, min_size=1, max_size=3), memory_st)
 def test_the_first_reason_is_f_exp_and_trade_offs_go_the_right_way(own, targets, memory):
     doc = documents(own, targets, memory)
     for foil in doc["foils"]:
@@ -200,5 +215,9 @@ def test_the_wording_table_rounds_speeds_angles_courses_and_durations():
     assert words.course(math.radians(45.4)) == "045°"
     assert words.seconds(95.4) == "95 s" and words.seconds(135.0) == "2 min 15 s"
     assert words.seconds(119.6) == "2 min 00 s"
+    assert words.unassessed_reason(False, 2000.0, 1500.0, 300.0) == "beyond the planner's 1 500 m range"
+    assert words.unassessed_reason(False, 900.0, 1500.0, 300.0) == (
+        "no risk of collision yet: assessed 5 min 00 s before it comes close")
+    assert words.unassessed_reason(True, 2000.0, 1500.0, 300.0) == "passed"
     assert words.clause("17(a)(i)") == "Rule 17(a)(i) (the stand-on vessel keeps her course and speed)"
     assert set(words.WORDS["clauses"]) == {"13", "14", "15", "16", "17(a)(i)", "17(a)(ii)", "17(b)", "17(c)"}

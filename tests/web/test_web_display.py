@@ -125,9 +125,9 @@ def test_pure_functions_in_the_browser(shared: Any, live: LiveServer) -> None:
           beyond: run.pointAt({ north_m: [0, 10], east_m: [0, 10] }, [0, 5], 9),
           angles: [run.lerpAngle(350, 10, 0.5), run.lerpAngle(10, 350, 0.25), run.lerpAngle(90, 270, 0)],
           overlap,
-          note: f.targetNote({ assessed: false, hazard_only: true, tcpa_s: 50, range_m: 900 }, 95, 1500, 'm'),
-          far: f.targetNote({ assessed: false, hazard_only: false, tcpa_s: 50, range_m: 2000 }, 800, 1500, 'm'),
-          stage: f.targetNote({ assessed: true, hazard_only: false, stand_on_stage: '17(a)(i)' }, 300, 1500),
+          note: f.targetNote({ assessed: false, hazard_only: true, unassessed_reason: 'no risk yet' }, 95, 'm'),
+          far: f.targetNote({ assessed: false, hazard_only: false, unassessed_reason: 'passed' }, 800, 'm'),
+          stage: f.targetNote({ assessed: true, hazard_only: false, stand_on_stage: '17(a)(i)' }, 300),
           nice: [map.niceLength(1000, 'm'), map.niceLength(600, 'nm'), map.niceLength(4000, 'nm')],
         };
     }""")
@@ -147,8 +147,8 @@ def test_pure_functions_in_the_browser(shared: Any, live: LiveServer) -> None:
     assert r["point"] == [20, 0] and r["beyond"] == [18, 18]  # straight on past the last sample
     assert r["angles"] == [0, 5, 90]
     assert not r["overlap"]
-    assert r["note"] == "not yet assessed by the CAS — passes 95 m on the proposed maneuver"
-    assert "beyond" in r["far"] and "1500 m" in r["far"]
+    assert r["note"] == "not yet assessed (no risk yet) — passes 95 m on the proposed maneuver"
+    assert r["far"] == "not yet assessed (passed)"  # no hazard: no CPA along the proposed maneuver
     assert "17(a)(i)" in r["stage"]
     assert r["nice"] == [1000, 463, 3704]  # 1 km; 2.5 cables; 2 NM
 
@@ -182,9 +182,8 @@ def test_every_cpa_relevant_target_has_marks_and_a_reason(shared: Any, live: Liv
         note = page.locator(tid(f"target-note-{s['target_id']}"))
         if s["hazard_only"]:
             assert page.locator(tid(f"hazard-{s['target_id']}")).count() == 1
-            assert "not yet assessed by the CAS" in note.inner_text()
-        elif not s["assessed"]:
-            assert note.inner_text().startswith("not assessed")
+        if not s["assessed"]:  # the server's reason, worded as in the explanation text
+            assert note.inner_text().startswith(f"not yet assessed ({s['unassessed_reason']})")
     labels = page.eval_on_selector_all(".cpa-label", "els => els.map(e => { const b = e.getBBox(); "
                                                      "return [b.x, b.y, b.width, b.height]; })")
     for i, a in enumerate(labels):

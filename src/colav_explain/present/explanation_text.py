@@ -85,12 +85,7 @@ def _pass(p: TargetPass, with_time: bool = True) -> str:
 
 def _situation_line(s: TargetSituation, params: SbmpcParams) -> str:
     if not s.assessed:
-        if s.opening:
-            why = "passed"
-        elif s.range_m >= params.d_init_m:
-            why = f"beyond the planner's {w.distance(params.d_init_m)} range"
-        else:  # Rule 7: assessed once its straight-line track comes close within the risk time
-            why = f"no risk of collision yet: assessed {w.seconds(params.risk_time_s)} before it comes close"
+        why = w.unassessed_reason(s.opening, s.range_m, params.d_init_m, params.risk_time_s)
         head = f"{s.target_id}: not yet assessed ({why})"
     else:
         role = w.WORDS["roles"][s.role] if s.situation != "head-on" else ""  # in a head-on both give way

@@ -59,6 +59,8 @@ WORDS: dict[str, Any] = {
     "decisions": {"maneuver": "first maneuver", "change": "change of maneuver", "return": "return to the route",
                   "none": "no change within the look-ahead"},
     "sides": {"starboard": "starboard", "port": "port"},
+    "unassessed": {"passed": "passed", "beyond-range": "beyond the planner's {range} range",
+                   "no-risk": "no risk of collision yet: assessed {time} before it comes close"},
 }
 """The wording and rounding table (JSON-ready)."""
 
@@ -118,3 +120,13 @@ def requirement(kind: str, target: str | None = None) -> str:
     """What a foil request asks of a candidate: 'is a port turn', 'passes astern of TS1'."""
     return str(WORDS["requirements"][kind]).replace("{target}", target or "")
 
+
+
+def unassessed_reason(opening: bool, range_m: float, assess_range_m: float, risk_time_s: float) -> str:
+    """Why the planner does not COLREG-assess a target: passed, beyond its range, or no Rule 7 risk yet."""
+    table = WORDS["unassessed"]
+    if opening:
+        return str(table["passed"])
+    if range_m >= assess_range_m:
+        return str(table["beyond-range"]).replace("{range}", distance(assess_range_m))
+    return str(table["no-risk"]).replace("{time}", seconds(risk_time_s))

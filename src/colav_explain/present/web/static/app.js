@@ -358,7 +358,7 @@ function render() {
   const fact = display.lines.find((l) => l.role === "fact");
   const rows = plan.situations.map((s) => {
     const cas = fact.measures.targets.find((m) => m.id === s.target_id)?.cpa_m ?? null;
-    return { ...s, cas_cpa_m: cas, note: targetNote(s, cas, run.doc.params.d_init_m, unit) };
+    return { ...s, cas_cpa_m: cas, note: targetNote(s, cas, unit) };
   });
   targets.render({ stamp, rows, targets: run.targets, acked: state.acked, selected: state.selected, hidden: state.hidden, dangerous, unit });
   map.draw({

@@ -98,17 +98,14 @@ const STAGE_WORDS = {
 };
 
 /**
- * Why a target is shown as it is (null when assessed with nothing to add): a hazard the CAS has not
- * assessed yet, or a target that is neither assessed nor a hazard. `factCpaM` is the CPA along the
- * proposed maneuver, `assessRangeM` the planner's assessment range d_init.
+ * Why a target is shown as it is (null when assessed with nothing to add): a target the CAS has not
+ * assessed yet, with the server's reason (`unassessed_reason`, worded as in the explanation text) and,
+ * when some candidate passes it inside its safety distance, the CPA along the proposed maneuver
+ * (`factCpaM`).
  */
-export function targetNote(situation, factCpaM, assessRangeM, unit = "nm") {
+export function targetNote(situation, factCpaM, unit = "nm") {
   if (situation.assessed) return STAGE_WORDS[situation.stand_on_stage] ?? null;
-  if (situation.hazard_only) {
-    const passes = factCpaM == null ? "" : ` — passes ${distance(factCpaM, unit)} on the proposed maneuver`;
-    return `not yet assessed by the CAS${passes}`;
-  }
-  if (situation.tcpa_s < 0) return "not assessed: past its CPA, opening";
-  if (situation.range_m > assessRangeM) return `not assessed: beyond the CAS's ${distance(assessRangeM, unit)} range, no hazard`;
-  return "not assessed: no candidate passes it within its safety distance";
+  const note = `not yet assessed (${situation.unassessed_reason})`;
+  if (!situation.hazard_only || factCpaM == null) return note;
+  return `${note} — passes ${distance(factCpaM, unit)} on the proposed maneuver`;
 }
