@@ -14,6 +14,7 @@ from colav_explain.planner import encounter as enc
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.sbmpc import NOMINAL_MEMORY, PlannerMemory, plan
 from colav_explain.present.explanation_text import explanation_text
+from colav_explain.present.plan_json import situation_dict
 
 PARAMS = SbmpcParams()
 U = 8.0
@@ -108,6 +109,9 @@ def test_a_passed_target_is_not_assessed_again_without_a_new_risk_of_collision(o
     after = plan(obs, passed, PARAMS)
     assert not after.assessed[0]
     assert after.memory_out.passed == ("TS1",)  # held while it stays a non-risk
+    # the text and the run JSON give that reason, not "no risk of collision yet"
+    assert "TS1: not yet assessed (passed)" in explanation_text(explain(after))
+    assert situation_dict(after, 0)["unassessed_reason"] == "passed"
     # a new risk of collision (the track entering d_safe,i) assesses it again, by its present geometry
     closer = observation_of((0.0, 0.0, 0.0, U), [("TS1", 300.0, 60.0, 20.0, 4.0)])
     again = plan(closer, passed, PARAMS)

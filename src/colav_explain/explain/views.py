@@ -126,6 +126,9 @@ class TargetSituation:
     """Straight-line CPA if nothing changes."""
     tcpa_s: float
     """Straight-line time to CPA; 0 when the range is opening."""
+    passed: bool
+    """Passed: the range opening, or passed earlier and not assessed again without a new risk of collision
+    (``PlannerMemory.passed``)."""
 
     @property
     def opening(self) -> bool:
@@ -165,7 +168,7 @@ def situations(plan: PlanResult) -> tuple[TargetSituation, ...]:
         out.append(TargetSituation(tid, enc.SITUATIONS[code], enc.RULES[code] or None, enc.ROLES[code],
                                    enc.STAND_ON_STAGES[stage], duty_clause(code, stage), bool(plan.assessed[i]),
                                    float(e.range_m[i]), float(e.bearing_rad[i]), float(e.cpa_m[i]),
-                                   float(e.tcpa_s[i])))
+                                   float(e.tcpa_s[i]), float(e.tcpa_s[i]) <= 0.0 or tid in plan.memory_out.passed))
     return tuple(out)
 
 

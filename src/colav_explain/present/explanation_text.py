@@ -85,7 +85,7 @@ def _pass(p: TargetPass, with_time: bool = True) -> str:
 
 def _situation_line(s: TargetSituation, params: SbmpcParams) -> str:
     if not s.assessed:
-        why = w.unassessed_reason(s.opening, s.range_m, params.d_init_m, params.risk_time_s)
+        why = w.unassessed_reason(s.passed, s.range_m, params.d_init_m, params.risk_time_s)
         head = f"{s.target_id}: not yet assessed ({why})"
     else:
         role = w.WORDS["roles"][s.role] if s.situation != "head-on" else ""  # in a head-on both give way

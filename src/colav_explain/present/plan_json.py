@@ -40,7 +40,8 @@ def situation_dict(plan: PlanResult, i: int) -> dict[str, Any]:
         "assessed": bool(plan.assessed[i]), "hazard_only": bool(plan.hazard_only[i]),
         "stand_on_stage": enc.STAND_ON_STAGES[int(plan.stand_on_stage[i])],
         "unassessed_reason": None if plan.assessed[i] else words.unassessed_reason(
-            float(e.tcpa_s[i]) <= 0.0, float(e.range_m[i]), plan.params.d_init_m, plan.params.risk_time_s),
+            float(e.tcpa_s[i]) <= 0.0 or plan.observation.targets.ids[i] in plan.memory_out.passed,
+            float(e.range_m[i]), plan.params.d_init_m, plan.params.risk_time_s),
         "range_m": round(float(e.range_m[i]), 1), "bearing_deg": round(course_deg_0_360(float(e.bearing_rad[i])), 1),
         "relative_bearing_deg": round(deg(float(e.relative_bearing_rad[i])), 1),
         "cpa_m": round(float(e.cpa_m[i]), 1), "tcpa_s": round(float(e.tcpa_s[i]), 1),
