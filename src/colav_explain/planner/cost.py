@@ -180,12 +180,13 @@ def measure(pred: OwnPrediction, targets_north_m: Array, targets_east_m: Array, 
 
 def with_port_turns_against(m: Measures, seen: NDArray[np.bool_], situation: NDArray[np.int64],
                             relative_bearing_rad: Array, course_offsets_rad: Array) -> Measures:
-    """Port turns towards the ``seen`` targets (hazard-only: not COLREG-assessed) that are head-on or on the port side.
+    """Port turns towards the ``seen`` targets (hazard-only on a collision course) head-on or on the port side.
 
     A port turn for a head-on vessel (Rule 14(a)) or for a crossing or overtaking vessel on the own port side
     (Rule 17(c)) works against that vessel's own action to starboard whether or not a Rule 7 risk of collision is
-    established yet; a target that some candidate brings inside its safety distance is seen by the planner, so
-    these two rules are judged for it too (the other rules wait for the assessment).
+    established yet by its time: a target on a collision course (straight-line CPA inside the Rule 7 ring) that some
+    candidate brings inside its safety distance is seen by the planner, so these two rules are judged for it too
+    (the other rules wait for the assessment; a clear passing is judged for none).
     """
     port_side = relative_bearing_rad < 0.0
     against = seen & ((situation == enc.HEAD_ON) | ((situation == enc.CROSSING_STAND_ON) & port_side)

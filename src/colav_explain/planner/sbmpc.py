@@ -367,7 +367,10 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
         cost_stage = readonly(np.where(stage == enc.STAND_ON_KEEP, enc.STAND_ON_NONE, stage), np.int64)
         m = with_tails(measured(cost_stage), cost_stage)
     hazard_only = readonly(~assessed & (m.hazard > 0.0).any(axis=0), bool)
-    m = costs.with_port_turns_against(m, hazard_only, encounter.situation, encounter.relative_bearing_rad, offsets)
+    # a hazard-only target on a collision course (straight-line CPA inside the Rule 7 ring d_close,i) that only the
+    # time window keeps from assessment: a port turn towards it is judged (Rule 14(a), 17(c)); a clear passing is not
+    on_course = hazard_only & (encounter.cpa_m < safe + params.d_close_m - params.d_safe_m)
+    m = costs.with_port_turns_against(m, on_course, encounter.situation, encounter.relative_bearing_rad, offsets)
     recent = _recent_change(observation, memory, params)
     active = bool(assessed.any() or hazard_only.any() or recent)
     memory_in = memory if active else NOMINAL_MEMORY
