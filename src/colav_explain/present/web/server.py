@@ -48,6 +48,9 @@ from colav_explain.present.web.workers import OverloadError, WorkerPool
 from colav_explain.present.words import WORDS
 from colav_explain.scenario.library import library_dir
 
+SHUTDOWN_GRACE_S = 5.0
+"""How long requests still running may finish once the server is asked to stop, s."""
+
 DEFAULT_SCENARIO = "trial-1-head-on"
 """The scenario the page opens on."""
 MAX_BODY_BYTES = 1_000_000
@@ -306,5 +309,7 @@ def serve(host: str = "127.0.0.1", port: int = 8765, db_path: str | None = None,
     threading.Thread(target=app.state.runs.get, args=(scenario,), daemon=True).start()
     print(f"colav-explain: serving http://{shown}:{sock.getsockname()[1]} (opens on {scenario}; database "
           f"{app.state.store.path}; Ctrl+C to stop)", flush=True)
-    server = uvicorn.Server(uvicorn.Config(app, log_level="warning"))
+    # On Ctrl+C or SIGTERM, requests still running (a page's poll, a run in a worker) get 5 s, then the server
+    # exits: uvicorn's default waits for them without limit.
+    server = uvicorn.Server(uvicorn.Config(app, log_level="warning", timeout_graceful_shutdown=SHUTDOWN_GRACE_S))
     server.run(sockets=[sock])
