@@ -48,7 +48,7 @@ from colav_explain.present.web.workers import OverloadError, WorkerPool
 from colav_explain.present.words import WORDS
 from colav_explain.scenario.library import library_dir
 
-SHUTDOWN_GRACE_S = 5.0
+SHUTDOWN_GRACE_S = 5
 """How long requests still running may finish once the server is asked to stop, s."""
 
 DEFAULT_SCENARIO = "trial-1-head-on"
