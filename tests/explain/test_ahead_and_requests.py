@@ -15,18 +15,29 @@ from colav_explain.explain.ahead import look_ahead
 from colav_explain.explain.api import ask_run, explain, explain_run
 from colav_explain.explain.foils import FoilSpec
 from colav_explain.explain.questions import interpret
-from colav_explain.pipeline import run_scenario
 from colav_explain.present.explanation_json import explanation_dict
 from colav_explain.present.explanation_text import explanation_text, foil_text, timing_text, unavailable_text
 from colav_explain.present.serialize import dumps, run_dict
-from colav_explain.scenario.library import load
 
 TRIALS = ("trial-1-head-on", "trial-2-crossing", "trial-3-two-head-on", "trial-4-crossing-give-way-and-stand-on")
 
 
 @pytest.fixture(scope="module")
-def runs():
-    return {sid: run_scenario(load(sid)) for sid in TRIALS}
+def runs(run_by_id):
+    return {sid: run_by_id(sid) for sid in TRIALS}
+
+
+@pytest.fixture(scope="module")
+def documents(runs):
+    """Each trial run's JSON document as first seen by this module (serialising a run costs ~2.5 s of CPU)."""
+    cache = {}
+
+    def document(sid):
+        if sid not in cache:
+            cache[sid] = dumps(run_dict(runs[sid]))
+        return cache[sid]
+
+    return document
 
 
 def _changes(run):
@@ -41,9 +52,9 @@ def _changes(run):
 
 @pytest.mark.parametrize("sid", TRIALS)
 @pytest.mark.parametrize("at", [0.0, 97.5, 161.0])
-def test_fork_gives_the_decision_point_of_running_on_and_leaves_the_run_alone(runs, sid, at):
+def test_fork_gives_the_decision_point_of_running_on_and_leaves_the_run_alone(runs, documents, sid, at):
     run = runs[sid]
-    before = dumps(run_dict(run))
+    before = documents(sid)  # taken before this module's first look-ahead at this run: no test may change it
     point = look_ahead(run, at)
     forked = look_ahead(run, at, fork=True)
     assert dumps(run_dict(run)) == before
