@@ -6,6 +6,8 @@ VENV ?= .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 TEST_STAMP := $(VENV)/.installed-test
+# pytest processes of `make test` (pytest-xdist); CI's machine has 2 cores
+TEST_WORKERS ?= 2
 TRIALS := trial-1-head-on trial-2-crossing trial-3-two-head-on trial-4-crossing-give-way-and-stand-on
 
 .PHONY: demo test lint bench chromium clean
@@ -36,10 +38,12 @@ demo: $(STAMP)
 	@for s in $(TRIALS); do $(BIN)/colav-explain explain $$s || exit 1; echo; done
 	$(BIN)/colav-explain serve
 
+# The suite on $(TEST_WORKERS) processes: one group per test file, and all browser tests in one group (one chromium,
+# one live server); tests/conftest.py sets the groups and fills numba's cache before the workers start.
 test: $(TEST_STAMP) chromium
 	$(BIN)/ruff check src tests scripts
 	$(BIN)/mypy
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n $(TEST_WORKERS) --dist loadgroup
 
 lint: $(TEST_STAMP)
 	$(BIN)/ruff check src tests scripts

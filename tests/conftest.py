@@ -1,4 +1,7 @@
-"""Shared fixtures: scenarios by library id, cached closed-loop runs, small observation builders, the CLI."""
+"""Shared fixtures: scenarios by library id, cached closed-loop runs, small observation builders, the CLI.
+
+Also the hooks for running the suite on two processes (``make test``: ``pytest -n 2 --dist loadgroup``).
+"""
 
 from __future__ import annotations
 
@@ -19,6 +22,44 @@ from colav_explain.sim.world import initial_world, observe
 
 REPO = Path(__file__).resolve().parents[1]
 """The repository root (the folder holding ``src/`` and ``scenarios/``)."""
+BROWSER_GROUP = "browser"
+"""The pytest-xdist group of every test that drives chromium or uses the shared live server."""
+
+
+def _uses_the_browser(item: pytest.Item) -> bool:
+    fixtures = set(getattr(item, "fixturenames", ()))
+    return item.get_closest_marker("browser") is not None or bool(fixtures & {"browser", "live"})
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """On a pytest-xdist worker: one group per test file, so that module-scoped fixtures are computed once, and
+    one group for all browser and live-server tests, so that one chromium and one live server serve them all.
+
+    The browser group, the longest, is put first so that it is handed out first (``--dist loadgroup`` hands out
+    groups in collection order); every worker sorts the same way, so the collections agree.
+    """
+    if not hasattr(config, "workerinput"):
+        return
+    for item in items:
+        group = BROWSER_GROUP if _uses_the_browser(item) else item.nodeid.split("::")[0]
+        item.add_marker(pytest.mark.xdist_group(group))
+    items.sort(key=lambda item: not _uses_the_browser(item))  # stable: file and parameter order are kept
+
+
+def pytest_sessionstart(session: pytest.Session) -> None:
+    """Before pytest-xdist starts its workers: fill numba's on-disk cache once (a clean clone has none).
+
+    Otherwise both workers, and the CLI subprocesses they start, would compile the same kernels at once
+    (about 10 s of CPU each). Numba writes its cache files atomically, so what is compiled later is safe too.
+    """
+    config = session.config
+    if hasattr(config, "workerinput") or not getattr(config.option, "numprocesses", None):
+        return
+    from colav_explain.batch.outcome import warm_up
+    from colav_explain.explain.api import explain_run
+
+    warm_up()
+    explain_run(run_scenario(library.load("trial-4-crossing-give-way-and-stand-on")), 0.0)
 
 
 @pytest.fixture(scope="session")
