@@ -48,6 +48,11 @@ class PlannerMemory:
     """Ids of the targets assessed or a hazard at the last plan: each stays in play (its hazard counted with the
     tail beyond the horizon, the planner active) until it is passed, so that slowing down or turning away, which
     moves the closest approach past the horizon, does not make it vanish and the planner fall back at once."""
+    passed: tuple[str, ...] = ()
+    """Ids of the targets passed and clear after being in play: such a target is not COLREG-assessed again, into a
+    new situation, unless a new risk of collision develops (its straight-line track entering d_safe,i within
+    ``risk_time_s``, Rule 7); a ship that has passed astern of a crosser and returns to its route is not
+    overtaking it. Its hazard still counts in the collision term like any other target's."""
 
 
 NOMINAL_MEMORY = PlannerMemory()
@@ -71,6 +76,10 @@ class PlanResult:
     counted in the collision term only."""
     stand_on_stage: NDArray[np.int64]
     """(n_targets,) Rule 17 stage code per target (``encounter.STAND_ON_STAGES``; 0 when not stand-on)."""
+    costed_stand_on_stage: NDArray[np.int64]
+    """(n_targets,) the Rule 17 stage the costs were computed with: ``stand_on_stage``, except that 17(a)(i) is
+    lifted to 0 when the own ship acts anyway (a give-way duty to another target, a stand-on target past 17(a)(i),
+    or keeping course and speed running into another target's hazard); the violation codes follow it."""
     course_ref_rad: float
     """Autopilot (LOS) course reference at the planning time."""
     speed_ref_mps: float
@@ -162,23 +171,33 @@ def _distances(observation: Observation, params: SbmpcParams) -> tuple[Array, Ar
 
 
 def _encounter(observation: Observation, params: SbmpcParams, contact: Array, safe: Array,
-               memory: PlannerMemory) -> tuple[Encounter, NDArray[np.bool_]]:
-    """The encounter (held situations applied) and the COLREG-assessed targets."""
+               memory: PlannerMemory) -> tuple[Encounter, NDArray[np.bool_], NDArray[np.bool_]]:
+    """The encounter (held situations applied), the COLREG-assessed targets and the passed ones held back.
+
+    The third mask marks the passed targets kept from assessment only by the hysteresis (``PlannerMemory.passed``:
+    a Rule 7 risk, but no new one).
+    """
     own, tg = observation.own, observation.targets
     encounter = classify(own.north_m, own.east_m, own.course_rad, own.speed_mps, tg.north_m, tg.east_m,
                          tg.course_rad, tg.speed_mps, params)
     passed = _passed(encounter, safe)
-    risk = (encounter.tcpa_s > 0.0) & (_entry_time_s(observation, encounter, safe + params.d_close_m
-                                                     - params.d_safe_m) <= params.risk_time_s + enc.TIE_S)
+    closing = encounter.tcpa_s > 0.0
+    risk = closing & (_entry_time_s(observation, encounter, safe + params.d_close_m - params.d_safe_m)
+                      <= params.risk_time_s + enc.TIE_S)
     held = dict(memory.situations)
     was_held = np.array([tid in held for tid in tg.ids], dtype=bool)
-    candidate = (encounter.range_m < params.d_init_m) & ~passed & (risk | was_held)
+    # situation hysteresis: a target passed after being in play needs a new risk of collision (its track entering
+    # d_safe,i itself, not the wider Rule 7 ring) to be assessed again
+    new_risk = closing & (_entry_time_s(observation, encounter, safe) <= params.risk_time_s + enc.TIE_S)
+    was_passed = np.array([tid in memory.passed for tid in tg.ids], dtype=bool)
+    candidate = (encounter.range_m < params.d_init_m) & ~passed & (risk | was_held) & (~was_passed | new_risk)
     codes = encounter.situation.tolist()
     situation = np.array([held.get(tid, 0) or code if candidate[i] else code
                           for i, (tid, code) in enumerate(zip(tg.ids, codes, strict=True))], dtype=np.int64)
     situation.setflags(write=False)
     encounter = replace(encounter, situation=situation)
-    return encounter, readonly(candidate & (situation != enc.NONE), bool)
+    kept_passed = (encounter.range_m < params.d_init_m) & ~passed & risk & was_passed & ~new_risk
+    return encounter, readonly(candidate & (situation != enc.NONE), bool), readonly(kept_passed, bool)
 
 
 def _passed(encounter: Encounter, safe: Array) -> NDArray[np.bool_]:
@@ -232,8 +251,9 @@ def is_active(observation: Observation, params: SbmpcParams, memory: PlannerMemo
     """
     memory = memory or NOMINAL_MEMORY
     contact, safe = _distances(observation, params)
-    encounter, assessed = _encounter(observation, params, contact, safe, memory)
-    return bool(assessed.any() or _recent_change(observation, memory, params)
+    encounter, assessed, kept_passed = _encounter(observation, params, contact, safe, memory)
+    # a passed target kept from assessment only by the memory keeps the planner running, so the memory is kept
+    return bool(assessed.any() or kept_passed.any() or _recent_change(observation, memory, params)
                 or _held_in_play(observation, encounter, safe, memory).any()
                 or _may_come_close(observation, params, safe).any())
 
@@ -293,7 +313,7 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     """Evaluate every candidate behaviour and choose the cheapest (see module docstring)."""
     own, tg = observation.own, observation.targets
     contact, safe = _distances(observation, params)
-    encounter, assessed = _encounter(observation, params, contact, safe, memory)
+    encounter, assessed, _ = _encounter(observation, params, contact, safe, memory)
     stage = _stand_on_stages(observation, encounter, assessed, safe, memory, params)
     vn, ve = tg.velocity()
     offsets, factors = candidate_grid(params)
@@ -347,6 +367,7 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
         cost_stage = readonly(np.where(stage == enc.STAND_ON_KEEP, enc.STAND_ON_NONE, stage), np.int64)
         m = with_tails(measured(cost_stage), cost_stage)
     hazard_only = readonly(~assessed & (m.hazard > 0.0).any(axis=0), bool)
+    m = costs.with_port_turns_against(m, hazard_only, encounter.situation, encounter.relative_bearing_rad, offsets)
     recent = _recent_change(observation, memory, params)
     active = bool(assessed.any() or hazard_only.any() or recent)
     memory_in = memory if active else NOMINAL_MEMORY
@@ -354,7 +375,7 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     switch = params.recent_switch_cost if recent else params.switch_cost
     terms = {
         "collision": costs.collision_cost(m),
-        "colregs": costs.colregs_cost(m, params),
+        "colregs": costs.colregs_cost(m, encounter.situation, params),
         "transition": costs.transition_cost(m, params),
         "speed_deviation": costs.speed_deviation_cost(factors, params),
         "course_deviation": costs.course_deviation_cost(offsets, params),
@@ -373,13 +394,21 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
                  if a and code)
     held_stages = tuple((tid, int(s)) for tid, s, a in zip(tg.ids, stage, assessed, strict=True)
                         if a and s > enc.STAND_ON_KEEP)
-    changed = offsets[chosen] != memory_in.course_offset_rad or factors[chosen] != memory_in.speed_factor
+    # a change from the offsets in force, the return to the route at an inactive plan included (the hold time then
+    # runs from the return, so a new maneuver does not follow it within hold_s unless collision-grade)
+    changed = offsets[chosen] != memory.course_offset_rad or factors[chosen] != memory.speed_factor
+    # passed after being in play (or passed before and not assessed again); kept through an inactive plan
+    gone = _passed(encounter, safe)
+    was_in_play = set(memory.in_play) | set(dict(memory.situations))
+    passed = tuple(tid for tid, a, g in zip(tg.ids, assessed, gone, strict=True)
+                   if not a and (tid in memory.passed or (g and tid in was_in_play)))
     memory_out = PlannerMemory(float(offsets[chosen]), float(factors[chosen]), held, held_stages,
                                observation.time_s if changed else memory_in.changed_at_s,
-                               tuple(tid for tid, a, h in zip(tg.ids, assessed, hazard_only, strict=True) if a or h))
+                               tuple(tid for tid, a, h in zip(tg.ids, assessed, hazard_only, strict=True) if a or h),
+                               passed)
     return PlanResult(
         observation=observation, params=params, active=active, assessed=assessed, hazard_only=hazard_only,
-        stand_on_stage=stage,
+        stand_on_stage=stage, costed_stand_on_stage=cost_stage,
         course_ref_rad=float(course_ref),
         speed_ref_mps=own.route.speed_mps, course_offsets_rad=offsets, speed_factors=factors, costs=terms,
         total_cost=total, chosen_index=chosen, nominal_index=nominal, encounter=encounter, safe_distance_m=safe,
