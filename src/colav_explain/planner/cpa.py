@@ -67,6 +67,9 @@ def cpa_and_hazard(own_north_m: Array, own_east_m: Array, own_vn_mps: Array, own
     d2 = np.empty(n_j)
     d2_bits = d2.view(np.int64)  # d² ≥ 0: its bit patterns order as the values do, and integer minima vectorise
     half_q = 0.5 * q_exponent
+    time_power = np.empty(n_j)  # t_j^p, the same for every candidate and target
+    for j in range(n_j):
+        time_power[j] = _power(time_s[j], p_exponent)
     for k in range(n_cand):
         own_n, own_e, own_vn, own_ve = own_north_m[k], own_east_m[k], own_vn_mps[k], own_ve_mps[k]
         for i in range(n_targets):
@@ -112,7 +115,7 @@ def cpa_and_hazard(own_north_m: Array, own_east_m: Array, own_vn_mps: Array, own
                     rvn, rve = own_vn[j] - targets_vn_mps[i], own_ve[j] - targets_ve_mps[i]
                     ratio = safe2 / (d2[j] if d2[j] >= 1.0 else 1.0)
                     rel2 = max(rvn * rvn + rve * rve, floor2)
-                    value = k_coll * rel2 * (_power(ratio, half_q) / _power(time_s[j], p_exponent))
+                    value = k_coll * rel2 * (_power(ratio, half_q) / time_power[j])
                     if value > top:
                         top, top_j = value, j
             if top > 0.0:

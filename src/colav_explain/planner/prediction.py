@@ -41,6 +41,8 @@ class OwnPrediction:
     velocity_east_mps: Array
     return_time_s: Array
     """When each candidate's offset is released and the track returns to the route (inf: never)."""
+    answered: NDArray[np.bool_]
+    """(n_targets,) the targets whose passing released the offsets (the others were not waited for)."""
 
 
 def node_count(step_s: float, sample_s: float, n_samples: int) -> int:
@@ -53,10 +55,16 @@ def _rollout(north_m: float, east_m: float, course_rad: float, speed_mps: float,
              legs: Array, lookahead_m: float, acceptance_radius_m: float, speed_ref_mps: float,
              constants: tuple[float, float, float, float, float], course_offsets_rad: Array, speed_factors: Array,
              targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
-             safe_distance_m: Array, step_s: float, sample_s: float, n_nodes: int,
-             n_samples: int) -> tuple[Array, Array, Array, Array, Array]:
-    """Positions and velocities (n_candidates, n_samples + 1) and return times; see :func:`predict_own`."""
+             safe_distance_m: Array, answered: NDArray[np.bool_], step_s: float, sample_s: float, n_nodes: int,
+             n_samples: int) -> tuple[Array, Array]:
+    """Positions and velocities (4, n_candidates, n_samples + 1) and return times; see :func:`predict_own`.
+
+    Only the ``answered`` targets hold the offsets.
+    """
     n_cand, n_targets = course_offsets_rad.shape[0], targets_north_m.shape[0]
+    any_answered = False
+    for i in range(n_targets):
+        any_answered = any_answered or answered[i]
     safe2 = safe_distance_m * safe_distance_m
     # cubic Hermite basis of every sample on its node interval [idx, idx + 1]; the samples of interval c are
     # first[c] <= j < first[c + 1] (contiguous: the sampling loop below vectorises)
@@ -86,11 +94,13 @@ def _rollout(north_m: float, east_m: float, course_rad: float, speed_mps: float,
             if c == n_nodes:
                 break
             course_ref, active_leg = guide_kernel(legs, lookahead_m, acceptance_radius_m, north, east, active_leg)
-            if held and n_targets > 0:
+            if held and any_answered:
                 t = c * step_s
                 back_vn, back_ve = speed_ref_mps * np.cos(course_ref), speed_ref_mps * np.sin(course_ref)
                 passed = True
                 for i in range(n_targets):
+                    if not answered[i]:
+                        continue
                     pn = (targets_north_m[i] + targets_vn_mps[i] * t) - north
                     pe = (targets_east_m[i] + targets_ve_mps[i] * t) - east
                     opening = pn * (targets_vn_mps[i] - vn) + pe * (targets_ve_mps[i] - ve)
@@ -118,29 +128,53 @@ def _rollout(north_m: float, east_m: float, course_rad: float, speed_mps: float,
                 out[1, k, j] = h00 * e_a + h10 * ve_a + h01 * e_b + h11 * ve_b
                 out[2, k, j] = w0 * vn_a + w * vn_b
                 out[3, k, j] = w0 * ve_a + w * ve_b
-    return out[0], out[1], out[2], out[3], return_time
+    return out, return_time
 
 
 def predict_own(north_m: float, east_m: float, course_rad: float, speed_mps: float, leg: int,
                 route: RouteGeometry, model: VesselModel, course_offsets_rad: Array, speed_factors: Array,
                 targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
-                safe_distance_m: Array, params: SbmpcParams) -> OwnPrediction:
-    """Roll out every candidate over the horizon (see module docstring). Targets: only the relevant ones."""
+                safe_distance_m: Array, params: SbmpcParams, answered: NDArray[np.bool_] | None = None,
+                earlier: OwnPrediction | None = None) -> OwnPrediction:
+    """Roll out every candidate over the horizon (see module docstring).
+
+    The ``answered`` targets (default: all that are given) hold the offsets until they are passed.
+
+    ``earlier`` is a prediction of the same candidates from the same state: when its answered targets are a
+    non-empty subset of these, only the candidates it released are rolled out again. Holding the offsets for
+    more targets can only release them later, so a candidate it never released is held all the same; the
+    result is the full rollout's, bit for bit (each candidate's rollout is independent of the others).
+    """
     h = params.prediction_step_s
     n_nodes = node_count(h, params.sample_step_s, params.n_samples)
+    answered = np.ones(len(targets_north_m), dtype=np.bool_) if answered is None else \
+        np.ascontiguousarray(answered, dtype=np.bool_)
     def f64(a: Array) -> Array:
         return np.ascontiguousarray(a, dtype=np.float64)
 
-    pos_n, pos_e, vel_n, vel_e, return_time = _rollout(
+    offsets, factors = f64(course_offsets_rad), f64(speed_factors)
+    again = None
+    if earlier is not None and earlier.answered.any() and not (earlier.answered & ~answered).any():
+        again = np.flatnonzero(np.isfinite(earlier.return_time_s))
+        offsets, factors = offsets[again], factors[again]
+    rolled, return_time = _rollout(
         float(north_m), float(east_m), float(course_rad), float(speed_mps), int(leg), *route.kernel_args(),
-        float(route.speed_mps), model_constants(model), f64(course_offsets_rad), f64(speed_factors),
-        f64(targets_north_m), f64(targets_east_m), f64(targets_vn_mps), f64(targets_ve_mps), f64(safe_distance_m),
-        float(h), float(params.sample_step_s), n_nodes, int(params.n_samples))
+        float(route.speed_mps), model_constants(model), offsets, factors, f64(targets_north_m), f64(targets_east_m),
+        f64(targets_vn_mps), f64(targets_ve_mps), f64(safe_distance_m), answered, float(h),
+        float(params.sample_step_s), n_nodes, int(params.n_samples))
+    if earlier is not None and again is not None:
+        merged = np.array((earlier.north_m, earlier.east_m, earlier.velocity_north_mps, earlier.velocity_east_mps))
+        merged[:, again] = rolled
+        merged_return = earlier.return_time_s.copy()
+        merged_return[again] = return_time
+        rolled, return_time = merged, merged_return
     time_s: Array = np.asarray(np.arange(params.n_samples + 1) * params.sample_step_s, dtype=np.float64)
-    out: tuple[Array, ...] = (time_s, pos_n, pos_e, vel_n, vel_e, return_time)
+    out: tuple[Array, ...] = (time_s, rolled[0], rolled[1], rolled[2], rolled[3], return_time)
     for a in out:
         a.setflags(write=False)
-    return OwnPrediction(*out)
+    answered = answered.copy()
+    answered.setflags(write=False)
+    return OwnPrediction(*out, answered)
 
 
 @njit(cache=True)

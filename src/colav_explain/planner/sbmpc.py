@@ -307,15 +307,10 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     leg = int(leg_array)
     everyone = readonly(np.ones(tg.count, dtype=bool), bool)
 
-    def predict(answered: NDArray[np.bool_]) -> tuple[OwnPrediction, Array, Array]:
+    def predict(answered: NDArray[np.bool_], earlier: OwnPrediction | None = None) -> OwnPrediction:
         # the offset is held until the answered targets are passed along each candidate's prediction
-        pred = predict_own(own.north_m, own.east_m, own.course_rad, own.speed_mps, leg, own.route, own.model,
-                           offsets, factors, tg.north_m[answered], tg.east_m[answered], vn[answered],
-                           ve[answered], safe[answered], params)
-        tn, te = predict_targets(tg.north_m, tg.east_m, vn, ve, pred.time_s)
-        tn.setflags(write=False)
-        te.setflags(write=False)
-        return pred, tn, te
+        return predict_own(own.north_m, own.east_m, own.course_rad, own.speed_mps, leg, own.route, own.model,
+                           offsets, factors, tg.north_m, tg.east_m, vn, ve, safe, params, answered, earlier)
 
     def measured(cost_stage: NDArray[np.int64]) -> Measures:
         return costs.measure(pred, tn, te, vn, ve, tg.course_rad, safe, contact, everyone, encounter, own.course_rad,
@@ -335,11 +330,14 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     acting = bool(give_way_duty.any() or (stage > enc.STAND_ON_KEEP).any())
     cost_stage = readonly(np.where(acting & (stage == enc.STAND_ON_KEEP), enc.STAND_ON_NONE, stage), np.int64)
     held_in_play = _held_in_play(observation, encounter, safe, memory)
-    pred, tn, te = predict(assessed)
+    pred = predict(assessed)
+    tn, te = predict_targets(tg.north_m, tg.east_m, vn, ve, pred.time_s)
+    tn.setflags(write=False)
+    te.setflags(write=False)
     m = measured(cost_stage)
     hazards = (m.hazard > 0.0).any(axis=0) | held_in_play
     if (hazards & ~assessed).any():  # hazard-only targets also hold the maneuver until they are passed
-        pred, tn, te = predict(readonly(assessed | hazards, bool))
+        pred = predict(assessed | hazards, pred)
         m = measured(cost_stage)
     m = with_tails(m, cost_stage)
     kept_into = (m.hazard[keep] > 0.0) & (cost_stage != enc.STAND_ON_KEEP)
