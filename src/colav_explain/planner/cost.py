@@ -24,7 +24,7 @@ SB-MPC takes max_i max_t of (C R + κ μ + κ_TC τ) instead; see ``docs/planner
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from numba import njit
@@ -76,6 +76,8 @@ class Measures:
     """(k, i) C R at the CPA of the straight-line tail beyond the horizon (0 if none; ``planner.cpa``)."""
     tail_hazard_time_s: Array
     """(k, i) time of that CPA (nan if none)."""
+    aspect_at_cpa_rad: Array
+    """(k, i) own ship's bearing from the target's course at the CPA (the side of its track; transitions)."""
 
 
 def _readonly(*arrays: NDArray) -> tuple[NDArray, ...]:
@@ -173,7 +175,23 @@ def measure(pred: OwnPrediction, targets_north_m: Array, targets_east_m: Array, 
                                    np.ascontiguousarray(course_offsets_rad, dtype=np.float64), maneuvering,
                                    float(params.side_deadband_rad))
     return Measures(*_readonly(cpa, tcpa, side, crosses_ahead, violation, transition, hazard, hazard_time, tail,
-                               tail_time))
+                               tail_time, aspect_cpa))
+
+
+def rejudge(m: Measures, encounter: enc.Encounter, contact_m: Array, course_offsets_rad: Array, params: SbmpcParams,
+            assessed: NDArray[np.bool_], stand_on_stage: NDArray[np.int64],
+            maneuvering: NDArray[np.bool_]) -> Measures:
+    """The measures of the same predictions judged at other Rule 17 stages: new violations and transitions.
+
+    CPA, passing geometry and hazards do not depend on the stages, so they are kept (no second CPA pass); the
+    arguments mean what they mean in :func:`measure`.
+    """
+    violation, transition = _rules(m.cpa_m, m.side_at_cpa, m.crosses_ahead, m.aspect_at_cpa_rad, encounter.situation,
+                                   encounter.relative_bearing_rad, encounter.aspect_rad, assessed, stand_on_stage,
+                                   np.ascontiguousarray(contact_m, dtype=np.float64),
+                                   np.ascontiguousarray(course_offsets_rad, dtype=np.float64), maneuvering,
+                                   float(params.side_deadband_rad))
+    return replace(m, violation=_readonly(violation)[0], transition=_readonly(transition)[0])
 
 
 def collision_cost(m: Measures) -> Array:

@@ -339,11 +339,14 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     if (hazards & ~assessed).any():  # hazard-only targets also hold the maneuver until they are passed
         pred = predict(assessed | hazards, pred)
         m = measured(cost_stage)
-    m = with_tails(m, cost_stage)
-    kept_into = (m.hazard[keep] > 0.0) & (cost_stage != enc.STAND_ON_KEEP)
+    judged = with_tails(m, cost_stage)
+    kept_into = (judged.hazard[keep] > 0.0) & (cost_stage != enc.STAND_ON_KEEP)
     if not acting and (cost_stage == enc.STAND_ON_KEEP).any() and kept_into.any():
         cost_stage = readonly(np.where(stage == enc.STAND_ON_KEEP, enc.STAND_ON_NONE, stage), np.int64)
-        m = with_tails(measured(cost_stage), cost_stage)
+        # the same predictions and CPAs judged again: only the violations and transitions change
+        judged = with_tails(costs.rejudge(m, encounter, contact, offsets, params, assessed, cost_stage, maneuvering),
+                            cost_stage)
+    m = judged
     hazard_only = readonly(~assessed & (m.hazard > 0.0).any(axis=0), bool)
     recent = _recent_change(observation, memory, params)
     active = bool(assessed.any() or hazard_only.any() or recent)
