@@ -15,12 +15,13 @@ from dataclasses import dataclass, replace
 from functools import lru_cache
 
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 
 from colav_explain.planner import cost as costs
 from colav_explain.planner import encounter as enc
 from colav_explain.planner.cost import Measures
-from colav_explain.planner.encounter import Encounter, classify, stand_on_stage
+from colav_explain.planner.encounter import Encounter, stand_on_stage
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.prediction import OwnPrediction, predict_own, predict_targets
 from colav_explain.sim.guidance import guide
@@ -149,65 +150,123 @@ def _choose(total: Array, offsets: Array, factors: Array) -> int:
     return int(order[0])
 
 
-def _distances(observation: Observation, params: SbmpcParams) -> tuple[Array, Array]:
-    """Hull-contact distance (L_own + L_i) / 2 and safety distance d_safe,i per target (m).
+@dataclass(frozen=True, slots=True, eq=False)
+class _Assessment:
+    """The per-target quantities at the planning time that do not depend on the planner memory (one kernel call)."""
+
+    encounter: Encounter
+    """The situations as classified now (held situations not yet applied)."""
+    contact_m: Array
+    """Hull-contact distance (L_own + L_i) / 2."""
+    safe_m: Array
+    """d_safe,i."""
+    entry_s: Array
+    """When the straight-line track first comes within d_safe,i (0: inside, inf: never; Rule 17 stages)."""
+    passed: NDArray[np.bool_]
+    """Passed and clear: the range opening beyond d_safe,i."""
+    near: NDArray[np.bool_]
+    """Within d_init and not passed."""
+    risk: NDArray[np.bool_]
+    """A Rule 7 risk of collision: the range closing and the straight-line track within d_close + (d_safe,i −
+    d_safe) of the own ship within ``risk_time_s``."""
+
+
+@njit(cache=True)
+def _assess_kernel(own_north_m: float, own_east_m: float, own_course_rad: float, own_speed_mps: float,
+                   own_vn_mps: float, own_ve_mps: float, own_length_m: float, north_m: Array, east_m: Array,
+                   course_rad: Array, speed_mps: Array, vn_mps: Array, ve_mps: Array, length_m: Array,
+                   d_safe_m: float, domain_lengths: float, d_close_m: float, risk_time_s: float, d_init_m: float,
+                   moving_speed_mps: float, head_on_angle_rad: float,
+                   overtaking_angle_rad: float) -> tuple[NDArray[np.int64], Array, Array, NDArray[np.bool_]]:
+    """Situations and the rows of :class:`_Assessment` for every target.
+
+    Returns the situation codes, their (6, n) geometry (``encounter._classify_kernel``), the (3, n) contact
+    distance, d_safe,i and entry time into d_safe,i, and the (3, n) passed, near and risk flags.
+    """
+    situation, geometry = enc._classify_kernel(own_north_m, own_east_m, own_course_rad, own_speed_mps, north_m, east_m,
+                                               course_rad, speed_mps, moving_speed_mps, head_on_angle_rad,
+                                               overtaking_angle_rad)
+    n = north_m.shape[0]
+    rings = np.empty((3, n))
+    flags = np.empty((3, n), dtype=np.bool_)
+    for i in range(n):
+        rng, cpa, tcpa = geometry[0, i], geometry[4, i], geometry[5, i]
+        contact = 0.5 * (own_length_m + length_m[i])
+        safe = max(d_safe_m, domain_lengths * length_m[i]) + contact
+        dvn, dve = vn_mps[i] - own_vn_mps, ve_mps[i] - own_ve_mps
+        speed = max(np.hypot(dvn, dve), 1e-9)
+        entry = np.inf
+        risk_entry = np.inf
+        risk_ring = safe + d_close_m - d_safe_m
+        for ring_index in range(2):
+            ring = safe if ring_index == 0 else risk_ring
+            # when the straight-line track first comes within the ring (0: inside now, inf: never)
+            half_chord = np.sqrt(max(ring * ring - cpa * cpa, 0.0)) / speed
+            t = 0.0 if rng <= ring else (tcpa - half_chord if cpa < ring else np.inf)
+            if ring_index == 0:
+                entry = t
+            else:
+                risk_entry = t
+        passed = tcpa <= 0.0 and rng > safe
+        rings[0, i], rings[1, i], rings[2, i] = contact, safe, entry
+        flags[0, i], flags[1, i] = passed, rng < d_init_m and not passed
+        flags[2, i] = tcpa > 0.0 and risk_entry <= risk_time_s + enc.TIE_S
+    return situation, geometry, rings, flags
+
+
+def _assess(observation: Observation, params: SbmpcParams) -> _Assessment:
+    """Classify every target and measure its distances and straight-line entry times (one compiled call).
 
     d_safe,i = max(d_safe, target_domain_lengths L_i) + (L_own + L_i) / 2: the clearance between hull ends is
     the own ship's safety distance, or the target's own domain abeam when that is larger (a big ship).
     """
-    lengths = observation.targets.length_m
-    contact = readonly(0.5 * (observation.own.model.length_m + lengths))
-    clearance = np.maximum(params.d_safe_m, params.target_domain_lengths * lengths)
-    return contact, readonly(clearance + contact)
-
-
-def _encounter(observation: Observation, params: SbmpcParams, contact: Array, safe: Array,
-               memory: PlannerMemory) -> tuple[Encounter, NDArray[np.bool_]]:
-    """The encounter (held situations applied) and the COLREG-assessed targets."""
     own, tg = observation.own, observation.targets
-    encounter = classify(own.north_m, own.east_m, own.course_rad, own.speed_mps, tg.north_m, tg.east_m,
-                         tg.course_rad, tg.speed_mps, params)
-    passed = _passed(encounter, safe)
-    risk = (encounter.tcpa_s > 0.0) & (_entry_time_s(observation, encounter, safe + params.d_close_m
-                                                     - params.d_safe_m) <= params.risk_time_s + enc.TIE_S)
+    vn, ve = tg.velocity()
+    own_vn, own_ve = own.speed_mps * np.cos(own.course_rad), own.speed_mps * np.sin(own.course_rad)
+
+    def f64(a: Array) -> Array:
+        return np.ascontiguousarray(a, dtype=np.float64).reshape(-1)
+
+    situation, geometry, rings, flags = _assess_kernel(
+        float(own.north_m), float(own.east_m), float(own.course_rad), float(own.speed_mps), float(own_vn),
+        float(own_ve), float(own.model.length_m), f64(tg.north_m), f64(tg.east_m), f64(tg.course_rad),
+        f64(tg.speed_mps), f64(vn), f64(ve), f64(tg.length_m), float(params.d_safe_m),
+        float(params.target_domain_lengths), float(params.d_close_m), float(params.risk_time_s),
+        float(params.d_init_m), float(params.moving_speed_mps), float(params.head_on_angle_rad),
+        float(params.overtaking_angle_rad))
+    for a in (situation, geometry, rings, flags):
+        a.setflags(write=False)
+    rng, brg, rel, aspect, cpa, tcpa = geometry
+    return _Assessment(Encounter(situation, rng, brg, rel, aspect, cpa, tcpa), rings[0], rings[1], rings[2],
+                       flags[0], flags[1], flags[2])
+
+
+def _encounter(observation: Observation, a: _Assessment, memory: PlannerMemory) -> tuple[Encounter, NDArray[np.bool_]]:
+    """The encounter (held situations applied) and the COLREG-assessed targets."""
     held = dict(memory.situations)
-    was_held = np.array([tid in held for tid in tg.ids], dtype=bool)
-    candidate = (encounter.range_m < params.d_init_m) & ~passed & (risk | was_held)
-    codes = encounter.situation.tolist()
-    situation = np.array([held.get(tid, 0) or code if candidate[i] else code
-                          for i, (tid, code) in enumerate(zip(tg.ids, codes, strict=True))], dtype=np.int64)
-    situation.setflags(write=False)
-    encounter = replace(encounter, situation=situation)
-    return encounter, readonly(candidate & (situation != enc.NONE), bool)
+    encounter = a.encounter
+    if held:
+        ids = observation.targets.ids
+        candidate = a.near & (a.risk | np.array([tid in held for tid in ids], dtype=bool))
+        codes = encounter.situation.tolist()
+        situation = np.array([held.get(tid, 0) or code if candidate[i] else code
+                              for i, (tid, code) in enumerate(zip(ids, codes, strict=True))], dtype=np.int64)
+        situation.setflags(write=False)
+        encounter = replace(encounter, situation=situation)
+    else:
+        candidate = a.near & a.risk
+    return encounter, readonly(candidate & (encounter.situation != enc.NONE), bool)
 
 
-def _passed(encounter: Encounter, safe: Array) -> NDArray[np.bool_]:
-    """Targets passed and clear: the range opening beyond d_safe,i."""
-    return np.asarray((encounter.tcpa_s <= 0.0) & (encounter.range_m > safe), dtype=bool)
-
-
-def _held_in_play(observation: Observation, encounter: Encounter, safe: Array,
-                  memory: PlannerMemory) -> NDArray[np.bool_]:
+def _held_in_play(observation: Observation, a: _Assessment, memory: PlannerMemory) -> NDArray[np.bool_]:
     """Targets in play at the last plan and not yet passed (``PlannerMemory.in_play``)."""
     held = set(memory.in_play)
-    return readonly(np.array([tid in held for tid in observation.targets.ids], dtype=bool)
-                    & ~_passed(encounter, safe), bool)
+    return readonly(np.array([tid in held for tid in observation.targets.ids], dtype=bool) & ~a.passed, bool)
 
 
 def _recent_change(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -> bool:
     """Whether the offsets in force were changed less than ``hold_s`` ago (the planner stays active meanwhile)."""
     return observation.time_s - memory.changed_at_s < params.hold_s - 1e-9
-
-
-def _entry_time_s(observation: Observation, encounter: Encounter, ring_m: Array) -> Array:
-    """When the straight-line track first comes within ``ring_m`` of the own ship (inf: never)."""
-    own, tg = observation.own, observation.targets
-    vn, ve = tg.velocity()
-    own_vn, own_ve = own.speed_mps * np.cos(own.course_rad), own.speed_mps * np.sin(own.course_rad)
-    speed = np.hypot(vn - own_vn, ve - own_ve)
-    half_chord = np.sqrt(np.maximum(ring_m**2 - encounter.cpa_m**2, 0.0)) / np.maximum(speed, 1e-9)
-    inside = encounter.range_m <= ring_m
-    return np.where(inside, 0.0, np.where(encounter.cpa_m < ring_m, encounter.tcpa_s - half_chord, np.inf))
 
 
 def _may_come_close(observation: Observation, params: SbmpcParams, safe: Array) -> NDArray[np.bool_]:
@@ -231,22 +290,23 @@ def is_active(observation: Observation, params: SbmpcParams, memory: PlannerMemo
     When this is False, :func:`plan` is inactive too and chooses the nominal candidate (a superset test).
     """
     memory = memory or NOMINAL_MEMORY
-    contact, safe = _distances(observation, params)
-    encounter, assessed = _encounter(observation, params, contact, safe, memory)
+    a = _assess(observation, params)
+    _, assessed = _encounter(observation, a, memory)
     return bool(assessed.any() or _recent_change(observation, memory, params)
-                or _held_in_play(observation, encounter, safe, memory).any()
-                or _may_come_close(observation, params, safe).any())
+                or _held_in_play(observation, a, memory).any()
+                or _may_come_close(observation, params, a.safe_m).any())
 
 
-def _stand_on_stages(observation: Observation, encounter: Encounter, assessed: NDArray[np.bool_], safe: Array,
+def _stand_on_stages(observation: Observation, encounter: Encounter, assessed: NDArray[np.bool_], a: _Assessment,
                      memory: PlannerMemory, params: SbmpcParams) -> NDArray[np.int64]:
     """Rule 17 stage per target, never going back from 17(a)(ii)/(b) once reached (held in memory).
 
     The action points are times before the straight-line track enters d_safe,i (not before the CPA): a slow
     overtaker, or a big target with a large domain, is inside the own ship's safety distance long before its CPA.
     """
-    entry_s = _entry_time_s(observation, encounter, safe)
-    stage = stand_on_stage(np.where(assessed, encounter.situation, 0), encounter.cpa_m, entry_s, safe, params)
+    stage = stand_on_stage(np.where(assessed, encounter.situation, 0), encounter.cpa_m, a.entry_s, a.safe_m, params)
+    if not memory.stand_on:
+        return stage
     held = dict(memory.stand_on)
     before = np.array([held.get(tid, 0) for tid in observation.targets.ids], dtype=np.int64)
     out = np.where(stage != enc.STAND_ON_NONE, np.maximum(stage, before), stage)
@@ -292,9 +352,10 @@ def _stand_on_hazard(m: Measures, stage: NDArray[np.int64], keep_index: int) -> 
 def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -> PlanResult:
     """Evaluate every candidate behaviour and choose the cheapest (see module docstring)."""
     own, tg = observation.own, observation.targets
-    contact, safe = _distances(observation, params)
-    encounter, assessed = _encounter(observation, params, contact, safe, memory)
-    stage = _stand_on_stages(observation, encounter, assessed, safe, memory, params)
+    a = _assess(observation, params)
+    contact, safe = a.contact_m, a.safe_m
+    encounter, assessed = _encounter(observation, a, memory)
+    stage = _stand_on_stages(observation, encounter, assessed, a, memory, params)
     vn, ve = tg.velocity()
     offsets, factors = candidate_grid(params)
     nominal = int(np.flatnonzero((offsets == 0.0) & (factors == 1.0))[0])
@@ -329,7 +390,7 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     give_way_duty = assessed & ((sit == enc.HEAD_ON) | (sit == enc.OVERTAKING) | (sit == enc.CROSSING_GIVE_WAY))
     acting = bool(give_way_duty.any() or (stage > enc.STAND_ON_KEEP).any())
     cost_stage = readonly(np.where(acting & (stage == enc.STAND_ON_KEEP), enc.STAND_ON_NONE, stage), np.int64)
-    held_in_play = _held_in_play(observation, encounter, safe, memory)
+    held_in_play = _held_in_play(observation, a, memory)
     pred = predict(assessed)
     tn, te = predict_targets(tg.north_m, tg.east_m, vn, ve, pred.time_s)
     tn.setflags(write=False)
