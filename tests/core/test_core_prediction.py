@@ -145,3 +145,38 @@ def test_target_prediction_is_a_straight_line(run_by_id):
     n_t = run.targets_north_m[i]
     s = run.scenario.targets[i]
     np.testing.assert_allclose(n_t, s.north_m + s.speed_mps * math.cos(s.course_rad) * run.times_s, atol=1e-6)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_a_rollout_repeated_for_more_targets_is_the_full_rollout_bit_for_bit(seed):
+    # predict_own(earlier=...) re-runs only the candidates the first rollout released; the truth is the rollout
+    # of every candidate with the larger set of answered targets
+    from colav_explain.sim.guidance import RouteGeometry
+    from colav_explain.sim.vessel_models import TELEMETRON
+
+    rng = np.random.default_rng(seed)
+    route = RouteGeometry.from_waypoints(((0.0, 0.0), (4000.0, float(rng.uniform(-2000, 2000))), (9000.0, 0.0)),
+                                         7.0, TELEMETRON.lookahead_m, TELEMETRON.acceptance_radius_m)
+    offs = np.radians(np.tile([-60.0, -30.0, 0.0, 15.0, 30.0, 60.0, 90.0], 3))
+    facs = np.repeat([1.0, 0.5, 0.0], 7)
+    n = 4
+    tn, te = rng.uniform(-200, 1500, n), rng.uniform(-1200, 1200, n)
+    tvn, tve = rng.uniform(-7, 7, n), rng.uniform(-7, 7, n)
+    safe = rng.uniform(80, 250, n)
+    first = np.array([True, False, True, False])
+    more = np.array([True, True, True, False])
+    args = (0.0, 0.0, float(rng.uniform(-0.5, 0.5)), 7.0, 0, route, TELEMETRON, offs, facs, tn, te, tvn, tve, safe,
+            PARAMS)
+    earlier = predict_own(*args, answered=first)
+    assert np.isfinite(earlier.return_time_s).any()  # the first rollout released candidates: they are re-run
+    again = predict_own(*args, answered=more, earlier=earlier)
+    full = predict_own(*args, answered=more)
+    for name in ("north_m", "east_m", "velocity_north_mps", "velocity_east_mps", "return_time_s"):
+        np.testing.assert_array_equal(getattr(again, name), getattr(full, name), err_msg=name)
+    # waiting for more targets releases no candidate earlier, and the candidates it did not release are unchanged
+    assert np.all(full.return_time_s >= earlier.return_time_s)
+    kept = ~np.isfinite(earlier.return_time_s)
+    np.testing.assert_array_equal(full.north_m[kept], earlier.north_m[kept])
+    # a subset with no target cannot be reused (nothing was ever released): the full rollout again
+    none = predict_own(*args, answered=np.zeros(n, dtype=bool))
+    np.testing.assert_array_equal(predict_own(*args, answered=more, earlier=none).north_m, full.north_m)

@@ -156,7 +156,10 @@ def predict_own(north_m: float, east_m: float, course_rad: float, speed_mps: flo
     again = None
     if earlier is not None and earlier.answered.any() and not (earlier.answered & ~answered).any():
         again = np.flatnonzero(np.isfinite(earlier.return_time_s))
-        offsets, factors = offsets[again], factors[again]
+        if again.size == offsets.shape[0]:  # every candidate again: no merge
+            again = None
+        else:
+            offsets, factors = offsets[again], factors[again]
     rolled, return_time = _rollout(
         float(north_m), float(east_m), float(course_rad), float(speed_mps), int(leg), *route.kernel_args(),
         float(route.speed_mps), model_constants(model), offsets, factors, f64(targets_north_m), f64(targets_east_m),
