@@ -172,12 +172,10 @@ def predict_own(north_m: float, east_m: float, course_rad: float, speed_mps: flo
         merged_return[again] = return_time
         rolled, return_time = merged, merged_return
     time_s: Array = np.asarray(np.arange(params.n_samples + 1) * params.sample_step_s, dtype=np.float64)
-    out: tuple[Array, ...] = (time_s, rolled[0], rolled[1], rolled[2], rolled[3], return_time)
-    for a in out:
-        a.setflags(write=False)
     answered = answered.copy()
-    answered.setflags(write=False)
-    return OwnPrediction(*out, answered)
+    for a in (time_s, rolled, return_time, answered):
+        a.setflags(write=False)
+    return OwnPrediction(time_s, rolled[0], rolled[1], rolled[2], rolled[3], return_time, answered)
 
 
 @njit(cache=True)
