@@ -147,10 +147,11 @@ def test_target_prediction_is_a_straight_line(run_by_id):
     np.testing.assert_allclose(n_t, s.north_m + s.speed_mps * math.cos(s.course_rad) * run.times_s, atol=1e-6)
 
 
-@pytest.mark.parametrize("seed", range(6))
+@pytest.mark.parametrize("seed", [14, 22, 24, 29, 36, 38, 39, 0, 2])
 def test_a_rollout_repeated_for_more_targets_is_the_full_rollout_bit_for_bit(seed):
-    # predict_own(earlier=...) re-runs only the candidates the first rollout released; the truth is the rollout
-    # of every candidate with the larger set of answered targets
+    # predict_own(earlier=...) re-runs only the candidates the first rollout released (when they are at most half;
+    # the first seeds, on a 120 s horizon, are such geometries, the last two release more); the truth is the
+    # rollout of every candidate with the larger set of answered targets
     from colav_explain.sim.guidance import RouteGeometry
     from colav_explain.sim.vessel_models import TELEMETRON
 
@@ -166,9 +167,10 @@ def test_a_rollout_repeated_for_more_targets_is_the_full_rollout_bit_for_bit(see
     first = np.array([True, False, True, False])
     more = np.array([True, True, True, False])
     args = (0.0, 0.0, float(rng.uniform(-0.5, 0.5)), 7.0, 0, route, TELEMETRON, offs, facs, tn, te, tvn, tve, safe,
-            PARAMS)
+            SbmpcParams(horizon_s=120.0))
     earlier = predict_own(*args, answered=first)
-    assert np.isfinite(earlier.return_time_s).any()  # the first rollout released candidates: they are re-run
+    released = int(np.isfinite(earlier.return_time_s).sum())
+    assert released > 0 and (seed in (0, 2) or 2 * released <= len(offs))  # the path under test is taken
     again = predict_own(*args, answered=more, earlier=earlier)
     full = predict_own(*args, answered=more)
     for name in ("north_m", "east_m", "velocity_north_mps", "velocity_east_mps", "return_time_s"):

@@ -141,7 +141,8 @@ def predict_own(north_m: float, east_m: float, course_rad: float, speed_mps: flo
     The ``answered`` targets (default: all that are given) hold the offsets until they are passed.
 
     ``earlier`` is a prediction of the same candidates from the same state: when its answered targets are a
-    non-empty subset of these, only the candidates it released are rolled out again. Holding the offsets for
+    non-empty subset of these, only the candidates it released are rolled out again (when they are at most half of
+    them; else all are). Holding the offsets for
     more targets can only release them later, so a candidate it never released is held all the same; the
     result is the full rollout's, bit for bit (each candidate's rollout is independent of the others).
     """
@@ -156,7 +157,7 @@ def predict_own(north_m: float, east_m: float, course_rad: float, speed_mps: flo
     again = None
     if earlier is not None and earlier.answered.any() and not (earlier.answered & ~answered).any():
         again = np.flatnonzero(np.isfinite(earlier.return_time_s))
-        if again.size == offsets.shape[0]:  # every candidate again: no merge
+        if 2 * again.size > offsets.shape[0]:  # copying the others back in costs more than rolling them out
             again = None
         else:
             offsets, factors = offsets[again], factors[again]
