@@ -15,12 +15,13 @@ from dataclasses import dataclass, replace
 from functools import lru_cache
 
 import numpy as np
+from numba import njit
 from numpy.typing import NDArray
 
 from colav_explain.planner import cost as costs
 from colav_explain.planner import encounter as enc
 from colav_explain.planner.cost import Measures
-from colav_explain.planner.encounter import Encounter, classify, stand_on_stage
+from colav_explain.planner.encounter import Encounter, stand_on_stage
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.prediction import OwnPrediction, predict_own, predict_targets
 from colav_explain.sim.guidance import guide
@@ -158,75 +159,132 @@ def _choose(total: Array, offsets: Array, factors: Array) -> int:
     return int(order[0])
 
 
-def _distances(observation: Observation, params: SbmpcParams) -> tuple[Array, Array]:
-    """Hull-contact distance (L_own + L_i) / 2 and safety distance d_safe,i per target (m).
+@dataclass(frozen=True, slots=True, eq=False)
+class _Assessment:
+    """The per-target quantities at the planning time that do not depend on the planner memory (one kernel call)."""
+
+    encounter: Encounter
+    """The situations as classified now (held situations not yet applied)."""
+    contact_m: Array
+    """Hull-contact distance (L_own + L_i) / 2."""
+    safe_m: Array
+    """d_safe,i."""
+    entry_s: Array
+    """When the straight-line track first comes within d_safe,i (0: inside, inf: never; Rule 17 stages)."""
+    passed: NDArray[np.bool_]
+    """Passed and clear: the range opening beyond d_safe,i."""
+    near: NDArray[np.bool_]
+    """Within d_init and not passed."""
+    risk: NDArray[np.bool_]
+    """A Rule 7 risk of collision: the range closing and the straight-line track within d_close + (d_safe,i −
+    d_safe) of the own ship within ``risk_time_s``."""
+
+
+@njit(cache=True)
+def _assess_kernel(own_north_m: float, own_east_m: float, own_course_rad: float, own_speed_mps: float,
+                   own_vn_mps: float, own_ve_mps: float, own_length_m: float, north_m: Array, east_m: Array,
+                   course_rad: Array, speed_mps: Array, vn_mps: Array, ve_mps: Array, length_m: Array,
+                   d_safe_m: float, domain_lengths: float, d_close_m: float, risk_time_s: float, d_init_m: float,
+                   moving_speed_mps: float, head_on_angle_rad: float,
+                   overtaking_angle_rad: float) -> tuple[NDArray[np.int64], Array, Array, NDArray[np.bool_]]:
+    """Situations and the rows of :class:`_Assessment` for every target.
+
+    Returns the situation codes, their (6, n) geometry (``encounter._classify_kernel``), the (3, n) contact
+    distance, d_safe,i and entry time into d_safe,i, and the (3, n) passed, near and risk flags.
+    """
+    situation, geometry = enc._classify_kernel(own_north_m, own_east_m, own_course_rad, own_speed_mps, north_m, east_m,
+                                               course_rad, speed_mps, moving_speed_mps, head_on_angle_rad,
+                                               overtaking_angle_rad)
+    n = north_m.shape[0]
+    rings = np.empty((3, n))
+    flags = np.empty((3, n), dtype=np.bool_)
+    for i in range(n):
+        rng, cpa, tcpa = geometry[0, i], geometry[4, i], geometry[5, i]
+        contact = 0.5 * (own_length_m + length_m[i])
+        safe = max(d_safe_m, domain_lengths * length_m[i]) + contact
+        dvn, dve = vn_mps[i] - own_vn_mps, ve_mps[i] - own_ve_mps
+        speed = max(np.hypot(dvn, dve), 1e-9)
+        entry = np.inf
+        risk_entry = np.inf
+        risk_ring = safe + d_close_m - d_safe_m
+        for ring_index in range(2):
+            ring = safe if ring_index == 0 else risk_ring
+            # when the straight-line track first comes within the ring (0: inside now, inf: never)
+            half_chord = np.sqrt(max(ring * ring - cpa * cpa, 0.0)) / speed
+            t = 0.0 if rng <= ring else (tcpa - half_chord if cpa < ring else np.inf)
+            if ring_index == 0:
+                entry = t
+            else:
+                risk_entry = t
+        passed = tcpa <= 0.0 and rng > safe
+        rings[0, i], rings[1, i], rings[2, i] = contact, safe, entry
+        flags[0, i], flags[1, i] = passed, rng < d_init_m and not passed
+        flags[2, i] = tcpa > 0.0 and risk_entry <= risk_time_s + enc.TIE_S
+    return situation, geometry, rings, flags
+
+
+def _assess(observation: Observation, params: SbmpcParams) -> _Assessment:
+    """Classify every target and measure its distances and straight-line entry times (one compiled call).
 
     d_safe,i = max(d_safe, target_domain_lengths L_i) + (L_own + L_i) / 2: the clearance between hull ends is
     the own ship's safety distance, or the target's own domain abeam when that is larger (a big ship).
     """
-    lengths = observation.targets.length_m
-    contact = readonly(0.5 * (observation.own.model.length_m + lengths))
-    clearance = np.maximum(params.d_safe_m, params.target_domain_lengths * lengths)
-    return contact, readonly(clearance + contact)
+    own, tg = observation.own, observation.targets
+    vn, ve = tg.velocity()
+    own_vn, own_ve = own.speed_mps * np.cos(own.course_rad), own.speed_mps * np.sin(own.course_rad)
+
+    def f64(a: Array) -> Array:
+        return np.ascontiguousarray(a, dtype=np.float64).reshape(-1)
+
+    situation, geometry, rings, flags = _assess_kernel(
+        float(own.north_m), float(own.east_m), float(own.course_rad), float(own.speed_mps), float(own_vn),
+        float(own_ve), float(own.model.length_m), f64(tg.north_m), f64(tg.east_m), f64(tg.course_rad),
+        f64(tg.speed_mps), f64(vn), f64(ve), f64(tg.length_m), float(params.d_safe_m),
+        float(params.target_domain_lengths), float(params.d_close_m), float(params.risk_time_s),
+        float(params.d_init_m), float(params.moving_speed_mps), float(params.head_on_angle_rad),
+        float(params.overtaking_angle_rad))
+    for a in (situation, geometry, rings, flags):
+        a.setflags(write=False)
+    rng, brg, rel, aspect, cpa, tcpa = geometry
+    return _Assessment(Encounter(situation, rng, brg, rel, aspect, cpa, tcpa), rings[0], rings[1], rings[2],
+                       flags[0], flags[1], flags[2])
 
 
-def _encounter(observation: Observation, params: SbmpcParams, contact: Array, safe: Array,
-               memory: PlannerMemory) -> tuple[Encounter, NDArray[np.bool_], NDArray[np.bool_]]:
+def _encounter(observation: Observation, a: _Assessment, memory: PlannerMemory,
+               params: SbmpcParams) -> tuple[Encounter, NDArray[np.bool_], NDArray[np.bool_]]:
     """The encounter (held situations applied), the COLREG-assessed targets and the passed ones held back.
 
     The third mask marks the passed targets kept from assessment only by the hysteresis (``PlannerMemory.passed``:
     a Rule 7 risk, but no new one).
     """
-    own, tg = observation.own, observation.targets
-    encounter = classify(own.north_m, own.east_m, own.course_rad, own.speed_mps, tg.north_m, tg.east_m,
-                         tg.course_rad, tg.speed_mps, params)
-    passed = _passed(encounter, safe)
-    closing = encounter.tcpa_s > 0.0
-    risk = closing & (_entry_time_s(observation, encounter, safe + params.d_close_m - params.d_safe_m)
-                      <= params.risk_time_s + enc.TIE_S)
+    tg = observation.targets
+    encounter = a.encounter
     held = dict(memory.situations)
     was_held = np.array([tid in held for tid in tg.ids], dtype=bool)
     # situation hysteresis: a target passed after being in play needs a new risk of collision (its track entering
     # d_safe,i itself, not the wider Rule 7 ring) to be assessed again
-    new_risk = closing & (_entry_time_s(observation, encounter, safe) <= params.risk_time_s + enc.TIE_S)
+    new_risk = (encounter.tcpa_s > 0.0) & (a.entry_s <= params.risk_time_s + enc.TIE_S)
     was_passed = np.array([tid in memory.passed for tid in tg.ids], dtype=bool)
-    candidate = (encounter.range_m < params.d_init_m) & ~passed & (risk | was_held) & (~was_passed | new_risk)
-    codes = encounter.situation.tolist()
-    situation = np.array([held.get(tid, 0) or code if candidate[i] else code
-                          for i, (tid, code) in enumerate(zip(tg.ids, codes, strict=True))], dtype=np.int64)
-    situation.setflags(write=False)
-    encounter = replace(encounter, situation=situation)
-    kept_passed = (encounter.range_m < params.d_init_m) & ~passed & risk & was_passed & ~new_risk
-    return encounter, readonly(candidate & (situation != enc.NONE), bool), readonly(kept_passed, bool)
+    candidate = a.near & (a.risk | was_held) & (~was_passed | new_risk)
+    if held:
+        codes = encounter.situation.tolist()
+        situation = np.array([held.get(tid, 0) or code if candidate[i] else code
+                              for i, (tid, code) in enumerate(zip(tg.ids, codes, strict=True))], dtype=np.int64)
+        situation.setflags(write=False)
+        encounter = replace(encounter, situation=situation)
+    kept_passed = a.near & a.risk & was_passed & ~new_risk
+    return encounter, readonly(candidate & (encounter.situation != enc.NONE), bool), readonly(kept_passed, bool)
 
 
-def _passed(encounter: Encounter, safe: Array) -> NDArray[np.bool_]:
-    """Targets passed and clear: the range opening beyond d_safe,i."""
-    return np.asarray((encounter.tcpa_s <= 0.0) & (encounter.range_m > safe), dtype=bool)
-
-
-def _held_in_play(observation: Observation, encounter: Encounter, safe: Array,
-                  memory: PlannerMemory) -> NDArray[np.bool_]:
+def _held_in_play(observation: Observation, a: _Assessment, memory: PlannerMemory) -> NDArray[np.bool_]:
     """Targets in play at the last plan and not yet passed (``PlannerMemory.in_play``)."""
     held = set(memory.in_play)
-    return readonly(np.array([tid in held for tid in observation.targets.ids], dtype=bool)
-                    & ~_passed(encounter, safe), bool)
+    return readonly(np.array([tid in held for tid in observation.targets.ids], dtype=bool) & ~a.passed, bool)
 
 
 def _recent_change(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -> bool:
     """Whether the offsets in force were changed less than ``hold_s`` ago (the planner stays active meanwhile)."""
     return observation.time_s - memory.changed_at_s < params.hold_s - 1e-9
-
-
-def _entry_time_s(observation: Observation, encounter: Encounter, ring_m: Array) -> Array:
-    """When the straight-line track first comes within ``ring_m`` of the own ship (inf: never)."""
-    own, tg = observation.own, observation.targets
-    vn, ve = tg.velocity()
-    own_vn, own_ve = own.speed_mps * np.cos(own.course_rad), own.speed_mps * np.sin(own.course_rad)
-    speed = np.hypot(vn - own_vn, ve - own_ve)
-    half_chord = np.sqrt(np.maximum(ring_m**2 - encounter.cpa_m**2, 0.0)) / np.maximum(speed, 1e-9)
-    inside = encounter.range_m <= ring_m
-    return np.where(inside, 0.0, np.where(encounter.cpa_m < ring_m, encounter.tcpa_s - half_chord, np.inf))
 
 
 def _may_come_close(observation: Observation, params: SbmpcParams, safe: Array) -> NDArray[np.bool_]:
@@ -250,23 +308,24 @@ def is_active(observation: Observation, params: SbmpcParams, memory: PlannerMemo
     When this is False, :func:`plan` is inactive too and chooses the nominal candidate (a superset test).
     """
     memory = memory or NOMINAL_MEMORY
-    contact, safe = _distances(observation, params)
-    encounter, assessed, kept_passed = _encounter(observation, params, contact, safe, memory)
+    a = _assess(observation, params)
+    _, assessed, kept_passed = _encounter(observation, a, memory, params)
     # a passed target kept from assessment only by the memory keeps the planner running, so the memory is kept
     return bool(assessed.any() or kept_passed.any() or _recent_change(observation, memory, params)
-                or _held_in_play(observation, encounter, safe, memory).any()
-                or _may_come_close(observation, params, safe).any())
+                or _held_in_play(observation, a, memory).any()
+                or _may_come_close(observation, params, a.safe_m).any())
 
 
-def _stand_on_stages(observation: Observation, encounter: Encounter, assessed: NDArray[np.bool_], safe: Array,
+def _stand_on_stages(observation: Observation, encounter: Encounter, assessed: NDArray[np.bool_], a: _Assessment,
                      memory: PlannerMemory, params: SbmpcParams) -> NDArray[np.int64]:
     """Rule 17 stage per target, never going back from 17(a)(ii)/(b) once reached (held in memory).
 
     The action points are times before the straight-line track enters d_safe,i (not before the CPA): a slow
     overtaker, or a big target with a large domain, is inside the own ship's safety distance long before its CPA.
     """
-    entry_s = _entry_time_s(observation, encounter, safe)
-    stage = stand_on_stage(np.where(assessed, encounter.situation, 0), encounter.cpa_m, entry_s, safe, params)
+    stage = stand_on_stage(np.where(assessed, encounter.situation, 0), encounter.cpa_m, a.entry_s, a.safe_m, params)
+    if not memory.stand_on:
+        return stage
     held = dict(memory.stand_on)
     before = np.array([held.get(tid, 0) for tid in observation.targets.ids], dtype=np.int64)
     out = np.where(stage != enc.STAND_ON_NONE, np.maximum(stage, before), stage)
@@ -312,9 +371,10 @@ def _stand_on_hazard(m: Measures, stage: NDArray[np.int64], keep_index: int) -> 
 def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -> PlanResult:
     """Evaluate every candidate behaviour and choose the cheapest (see module docstring)."""
     own, tg = observation.own, observation.targets
-    contact, safe = _distances(observation, params)
-    encounter, assessed, _ = _encounter(observation, params, contact, safe, memory)
-    stage = _stand_on_stages(observation, encounter, assessed, safe, memory, params)
+    a = _assess(observation, params)
+    contact, safe = a.contact_m, a.safe_m
+    encounter, assessed, _ = _encounter(observation, a, memory, params)
+    stage = _stand_on_stages(observation, encounter, assessed, a, memory, params)
     vn, ve = tg.velocity()
     offsets, factors = candidate_grid(params)
     nominal = int(np.flatnonzero((offsets == 0.0) & (factors == 1.0))[0])
@@ -327,15 +387,10 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     leg = int(leg_array)
     everyone = readonly(np.ones(tg.count, dtype=bool), bool)
 
-    def predict(answered: NDArray[np.bool_]) -> tuple[OwnPrediction, Array, Array]:
+    def predict(answered: NDArray[np.bool_], earlier: OwnPrediction | None = None) -> OwnPrediction:
         # the offset is held until the answered targets are passed along each candidate's prediction
-        pred = predict_own(own.north_m, own.east_m, own.course_rad, own.speed_mps, leg, own.route, own.model,
-                           offsets, factors, tg.north_m[answered], tg.east_m[answered], vn[answered],
-                           ve[answered], safe[answered], params)
-        tn, te = predict_targets(tg.north_m, tg.east_m, vn, ve, pred.time_s)
-        tn.setflags(write=False)
-        te.setflags(write=False)
-        return pred, tn, te
+        return predict_own(own.north_m, own.east_m, own.course_rad, own.speed_mps, leg, own.route, own.model,
+                           offsets, factors, tg.north_m, tg.east_m, vn, ve, safe, params, answered, earlier)
 
     def measured(cost_stage: NDArray[np.int64]) -> Measures:
         return costs.measure(pred, tn, te, vn, ve, tg.course_rad, safe, contact, everyone, encounter, own.course_rad,
@@ -354,18 +409,24 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     give_way_duty = assessed & ((sit == enc.HEAD_ON) | (sit == enc.OVERTAKING) | (sit == enc.CROSSING_GIVE_WAY))
     acting = bool(give_way_duty.any() or (stage > enc.STAND_ON_KEEP).any())
     cost_stage = readonly(np.where(acting & (stage == enc.STAND_ON_KEEP), enc.STAND_ON_NONE, stage), np.int64)
-    held_in_play = _held_in_play(observation, encounter, safe, memory)
-    pred, tn, te = predict(assessed)
+    held_in_play = _held_in_play(observation, a, memory)
+    pred = predict(assessed)
+    tn, te = predict_targets(tg.north_m, tg.east_m, vn, ve, pred.time_s)
+    tn.setflags(write=False)
+    te.setflags(write=False)
     m = measured(cost_stage)
     hazards = (m.hazard > 0.0).any(axis=0) | held_in_play
     if (hazards & ~assessed).any():  # hazard-only targets also hold the maneuver until they are passed
-        pred, tn, te = predict(readonly(assessed | hazards, bool))
+        pred = predict(assessed | hazards, pred)
         m = measured(cost_stage)
-    m = with_tails(m, cost_stage)
-    kept_into = (m.hazard[keep] > 0.0) & (cost_stage != enc.STAND_ON_KEEP)
+    judged = with_tails(m, cost_stage)
+    kept_into = (judged.hazard[keep] > 0.0) & (cost_stage != enc.STAND_ON_KEEP)
     if not acting and (cost_stage == enc.STAND_ON_KEEP).any() and kept_into.any():
         cost_stage = readonly(np.where(stage == enc.STAND_ON_KEEP, enc.STAND_ON_NONE, stage), np.int64)
-        m = with_tails(measured(cost_stage), cost_stage)
+        # the same predictions and CPAs judged again: only the violations and transitions change
+        judged = with_tails(costs.rejudge(m, encounter, contact, offsets, params, assessed, cost_stage, maneuvering),
+                            cost_stage)
+    m = judged
     hazard_only = readonly(~assessed & (m.hazard > 0.0).any(axis=0), bool)
     # a hazard-only target on a collision course (straight-line CPA inside the Rule 7 ring d_close,i) that only the
     # time window keeps from assessment: a port turn towards it is judged (Rule 14(a), 17(c)); a clear passing is not
@@ -401,7 +462,7 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     # runs from the return, so a new maneuver does not follow it within hold_s unless collision-grade)
     changed = offsets[chosen] != memory.course_offset_rad or factors[chosen] != memory.speed_factor
     # passed after being in play (or passed before and not assessed again); kept through an inactive plan
-    gone = _passed(encounter, safe)
+    gone = a.passed
     was_in_play = set(memory.in_play) | set(dict(memory.situations))
     passed = tuple(tid for tid, a, g in zip(tg.ids, assessed, gone, strict=True)
                    if not a and (tid in memory.passed or (g and tid in was_in_play)))
