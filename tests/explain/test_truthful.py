@@ -103,7 +103,8 @@ def test_every_hazard_is_named_and_no_foil_is_the_fact(own, targets, memory):
     assert {h["target_id"] for h in fact["hazards"]} == inside(fact["candidate_index"])
     before_foils = doc["text"].split("\n  Nominal:")[0].split("\n  Alternative")[0].split("\n  Requested")[0]
     for h in fact["hazards"]:
-        assert h["target_id"] in before_foils and h["cpa_m"] < h["safety_distance_m"]
+        # inside(k) above is the unrounded truth; the JSON rounds both to 0.1 m, so they may be equal here
+        assert h["target_id"] in before_foils and h["cpa_m"] <= h["safety_distance_m"]
     for foil in doc["foils"]:
         assert foil["candidate_index"] != fact["candidate_index"]
         assert {h["target_id"] for h in foil["hazards"]} == inside(foil["candidate_index"])
