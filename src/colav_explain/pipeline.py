@@ -21,7 +21,7 @@ from colav_explain.scenario.limits import RunSize, cost_problems
 from colav_explain.scenario.model import Scenario
 from colav_explain.sim.state import readonly
 from colav_explain.sim.vessel_models import get_model
-from colav_explain.sim.world import World, initial_world, observe, step
+from colav_explain.sim.world import Steps, World, advance, initial_world, observe
 
 Array = NDArray[np.float64]
 
@@ -97,7 +97,7 @@ def initial_state(scenario: Scenario) -> LoopState:
 
 def simulate(state: LoopState, params: SbmpcParams, dt_s: float, until_s: float,
              stop: Callable[[LoopState, PlanResult], bool] | None = None,
-             on_step: Callable[[World], None] | None = None,
+             on_steps: Callable[[Steps], None] | None = None,
              on_plan: Callable[[LoopState, PlanResult], None] | None = None,
              skip_inactive: bool = False,
              override: Callable[[float], tuple[float, float] | None] | None = None) -> tuple[LoopState,
@@ -109,13 +109,18 @@ def simulate(state: LoopState, params: SbmpcParams, dt_s: float, until_s: float,
     is known (the nominal candidate, memory reset, nothing changes). ``override(time_s)``, when it
     returns ``(course_offset_rad, speed_factor)``, replaces the planner at that plan time (a
     counterfactual order, e.g. the same maneuver some seconds later); the memory then carries those
-    offsets. Returns the state reached and the plan that stopped the loop (None if none did).
+    offsets. ``on_steps`` receives the loop's worlds as :class:`~colav_explain.sim.world.Steps`, each world once,
+    in order, from one plan time to the step before the next. Returns the state reached and the plan that
+    stopped the loop (None if none did).
     """
     steps_per_plan = round(params.period_s / dt_s)
     world, memory = state.world, state.memory
     offset, factor = state.course_offset_rad, state.speed_factor
     k = round(world.time_s / dt_s)
-    while world.time_s <= until_s + 1e-9:
+    limit_s = until_s + 1e-9
+    if world.time_s > limit_s:
+        return LoopState(world, memory, offset, factor), None
+    while True:
         forced = override(world.time_s) if override is not None and k % steps_per_plan == 0 else None
         if forced is not None:
             changed = forced != (offset, factor)
@@ -134,19 +139,22 @@ def simulate(state: LoopState, params: SbmpcParams, dt_s: float, until_s: float,
             offset, factor = result.chosen_course_offset_rad, result.chosen_speed_factor
             if stop is not None and stop(before, result):
                 return LoopState(world, memory, offset, factor), result
-        if on_step is not None:
-            on_step(world)
-        if world.time_s + dt_s > until_s + 1e-9:
+        to_plan = steps_per_plan - k % steps_per_plan
+        passed, reached = advance(world, offset, factor, dt_s, to_plan, limit_s)  # up to the next plan time
+        if on_steps is not None:
+            on_steps(passed)
+        if reached is None:  # the end came first
+            world = passed.world(passed.count - 1)
             break
-        world = step(world, offset, factor, dt_s)
-        k += 1
+        world = reached
+        k += to_plan
     return LoopState(world, memory, offset, factor), None
 
 
 def run_scenario(scenario: Scenario, params: SbmpcParams | None = None) -> RunRecord:
     """Run a scenario's closed loop over its whole duration."""
     params = params if params is not None else build_params(scenario)
-    worlds: list[World] = []
+    parts: list[Steps] = []
     plans: list[PlanResult] = []
     states: list[LoopState] = []
 
@@ -155,18 +163,17 @@ def run_scenario(scenario: Scenario, params: SbmpcParams | None = None) -> RunRe
         plans.append(result)
 
     simulate(initial_state(scenario), params, scenario.time_step_s, scenario.duration_s,
-             on_step=worlds.append, on_plan=keep_plan)
-    own = [w.own for w in worlds]
-    tg = [w.targets for w in worlds]
+             on_steps=parts.append, on_plan=keep_plan)
+    steps = Steps.join(parts)
     n_t = len(scenario.targets)
 
-    def stack(attr: str) -> Array:
-        return readonly(np.array([getattr(t, attr) for t in tg]).T.reshape(n_t, len(worlds)))
+    def stack(values: Array) -> Array:
+        return readonly(values.T.reshape(n_t, steps.count))
 
     return RunRecord(
-        scenario=scenario, params=params, times_s=readonly([w.time_s for w in worlds]),
-        own_north_m=readonly([o.north_m for o in own]), own_east_m=readonly([o.east_m for o in own]),
-        own_course_rad=readonly([o.course_rad for o in own]), own_speed_mps=readonly([o.speed_mps for o in own]),
-        target_ids=tuple(t.id for t in scenario.targets), targets_north_m=stack("north_m"),
-        targets_east_m=stack("east_m"), targets_course_rad=stack("course_rad"), targets_speed_mps=stack("speed_mps"),
+        scenario=scenario, params=params, times_s=readonly(steps.times_s), own_north_m=readonly(steps.own_north_m),
+        own_east_m=readonly(steps.own_east_m), own_course_rad=readonly(steps.own_course_rad),
+        own_speed_mps=readonly(steps.own_speed_mps), target_ids=tuple(t.id for t in scenario.targets),
+        targets_north_m=stack(steps.targets_north_m), targets_east_m=stack(steps.targets_east_m),
+        targets_course_rad=stack(steps.targets_course_rad), targets_speed_mps=stack(steps.targets_speed_mps),
         plans=tuple(plans), states=tuple(states))

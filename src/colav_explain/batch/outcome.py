@@ -25,7 +25,7 @@ from colav_explain.scenario.generate import generate
 from colav_explain.scenario.io import parse_scenario
 from colav_explain.scenario.model import Scenario
 from colav_explain.sim.guidance import leg_coordinates
-from colav_explain.sim.world import World
+from colav_explain.sim.world import Steps
 from colav_explain.units import course_deg_0_360, deg
 
 BACK_ON_ROUTE_M = 25.0
@@ -73,8 +73,8 @@ class _Recorder:
     """Collects the trajectories and plan digests of a run through ``simulate``'s callbacks."""
 
     n_targets: int
-    worlds: list[World] = field(default_factory=list)
-    """The world at every time step (immutable, shared with the loop: no copy is made while it runs)."""
+    steps: list[Steps] = field(default_factory=list)
+    """The worlds of every time step, as the loop hands them over (read-only arrays: no copy is made)."""
     plans: list[_PlanDigest] = field(default_factory=list)
     decisions: list[tuple[float, bool, bool, bool]] = field(default_factory=list)
     changes: int = 0
@@ -82,8 +82,8 @@ class _Recorder:
     planner_time_s: float = 0.0
     _clock: float = field(default_factory=time.perf_counter)
 
-    def on_step(self, world: World) -> None:
-        self.worlds.append(world)
+    def on_steps(self, steps: Steps) -> None:
+        self.steps.append(steps)
         self._clock = time.perf_counter()
 
     def on_plan(self, before: LoopState, result: PlanResult) -> None:
@@ -103,14 +103,10 @@ class _Recorder:
 
     def arrays(self) -> dict[str, np.ndarray]:
         """Own (T,) and target (M, T) time series."""
-        ws = self.worlds
-        own = np.array([(w.own.north_m, w.own.east_m, w.own.course_rad, w.own.speed_mps) for w in ws]).T
-
-        def targets(attr: str) -> np.ndarray:
-            return np.array([getattr(w.targets, attr) for w in ws], dtype=float).reshape(len(ws), self.n_targets).T
-
-        return {"t": np.array([w.time_s for w in ws]), "on": own[0], "oe": own[1], "oc": own[2], "ou": own[3],
-                "tn": targets("north_m"), "te": targets("east_m"), "tc": targets("course_rad")}
+        s = Steps.join(self.steps)
+        return {"t": s.times_s, "on": s.own_north_m, "oe": s.own_east_m, "oc": s.own_course_rad,
+                "ou": s.own_speed_mps, "tn": s.targets_north_m.T, "te": s.targets_east_m.T,
+                "tc": s.targets_course_rad.T}
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -161,7 +157,7 @@ def summarise(scenario: Scenario, score_params: ScoreParams = DEFAULT_SCORE_PARA
     rec = _Recorder(len(scenario.targets))
     started = time.perf_counter()
     end, _ = simulate(initial_state(scenario), params, scenario.time_step_s, scenario.duration_s,
-                      on_step=rec.on_step, on_plan=rec.on_plan, skip_inactive=True)
+                      on_steps=rec.on_steps, on_plan=rec.on_plan, skip_inactive=True)
     if (end.course_offset_rad, end.speed_factor) != rec.last:
         rec.changes += 1  # reset to the autopilot by inactive plans after the last active one
     a = rec.arrays()
@@ -241,7 +237,7 @@ def _compact(scenario: Scenario, params: SbmpcParams, rec: _Recorder, a: dict[st
 
     return {
         "format": "colav-explain compact run", "format_version": 1, "scenario_id": scenario.id,
-        "time_step_s": scenario.time_step_s, "t0_s": 0.0, "n_samples": len(rec.worlds),
+        "time_step_s": scenario.time_step_s, "t0_s": 0.0, "n_samples": len(a["t"]),
         "own_ship": {"model": scenario.own_ship.model, "north_m": r(a["on"], 1), "east_m": r(a["oe"], 1),
                      "course_deg": [round(course_deg_0_360(float(c)), 1) for c in a["oc"]], "speed_mps": r(a["ou"], 2)},
         "targets": [{"id": spec.id, "north_m": r(a["tn"][i], 1), "east_m": r(a["te"][i], 1)}

@@ -19,7 +19,7 @@ import numpy as np
 from colav_explain.errors import Problem, RequestError
 from colav_explain.explain.ahead import DecisionPoint, first_plan_index
 from colav_explain.pipeline import RunRecord, simulate
-from colav_explain.sim.world import World
+from colav_explain.sim.world import Steps
 
 DEFAULT_SHIFT_S = 10.0
 """How much earlier or later 'why not earlier/later?' shifts the maneuver unless a time is asked."""
@@ -52,13 +52,13 @@ Order = Callable[[float], tuple[float, float] | None]
 def _closest(run: RunRecord, start_index: int, until_s: float, override: Order | None) -> dict[str, float]:
     best: dict[str, float] = {}
 
-    def keep(world: World) -> None:
-        own, tg = world.own, world.targets
-        d = np.hypot(tg.north_m - own.north_m, tg.east_m - own.east_m)
-        for tid, value in zip(tg.ids, d.tolist(), strict=True):
+    def keep(steps: Steps) -> None:
+        d = np.hypot(steps.targets_north_m - steps.own_north_m[:, None],
+                     steps.targets_east_m - steps.own_east_m[:, None])
+        for tid, value in zip(steps.first.targets.ids, d.min(axis=0, initial=math.inf).tolist(), strict=True):
             best[tid] = min(best.get(tid, math.inf), value)
 
-    simulate(run.states[start_index], run.params, run.scenario.time_step_s, until_s, on_step=keep,
+    simulate(run.states[start_index], run.params, run.scenario.time_step_s, until_s, on_steps=keep,
              skip_inactive=True, override=override)
     return best
 
