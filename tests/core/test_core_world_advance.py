@@ -75,13 +75,15 @@ def test_the_limit_stops_before_a_step_past_it(scenario_by_id):
 def test_give_way_targets_match_step_by_step(scenario_by_id):
     scenario = scenario_by_id("crossing-give-way-target")
     assert any(t.behaviour == "give-way" for t in scenario.targets)
-    world = start = initial_world(scenario)
+    world = initial_world(scenario)
+    courses = []
     for _ in range(12):  # through the target's give-way turn (it acts 180 s before the closest approach)
-        check(world, math.radians(20.0), 0.8, scenario.time_step_s, 50, math.inf)
-        _, reached = advance(world, math.radians(20.0), 0.8, scenario.time_step_s, 50, math.inf)
+        check(world, 0.0, 1.0, scenario.time_step_s, 50, math.inf)
+        passed, reached = advance(world, 0.0, 1.0, scenario.time_step_s, 50, math.inf)
         assert reached is not None
+        courses += passed.targets_course_rad[:, 0].tolist()
         world = reached
-    assert not np.array_equal(world.targets.course_rad, start.targets.course_rad)  # it did turn
+    assert max(courses) - min(courses) > math.radians(30.0)  # it did turn
 
 
 def test_track_and_route_targets_match_step_by_step():
