@@ -110,6 +110,11 @@ def _straight_steps_kernel(legs: NDArray[np.float64], lookahead_m: float, accept
     return own, tg, m
 
 
+def _column(block: str, index: int, doc: str) -> property:
+    """A read-only view of one quantity of a :class:`Steps` block (``own`` or ``targets``) over time."""
+    return property(lambda self: getattr(self, block)[:, index], doc=doc)
+
+
 @dataclass(frozen=True, slots=True, eq=False)
 class Steps:
     """Consecutive worlds of the loop as read-only arrays, row j one time step; row 0 is the world ``first``.
@@ -145,50 +150,15 @@ class Steps:
         """Number of time steps (rows)."""
         return int(self.own.shape[0])
 
-    @property
-    def times_s(self) -> NDArray[np.float64]:
-        """(m,) times."""
-        return self.own[:, 0]
-
-    @property
-    def own_north_m(self) -> NDArray[np.float64]:
-        """(m,)."""
-        return self.own[:, 1]
-
-    @property
-    def own_east_m(self) -> NDArray[np.float64]:
-        """(m,)."""
-        return self.own[:, 2]
-
-    @property
-    def own_course_rad(self) -> NDArray[np.float64]:
-        """(m,)."""
-        return self.own[:, 3]
-
-    @property
-    def own_speed_mps(self) -> NDArray[np.float64]:
-        """(m,)."""
-        return self.own[:, 4]
-
-    @property
-    def targets_north_m(self) -> NDArray[np.float64]:
-        """(m, n_targets)."""
-        return self.targets[:, 0]
-
-    @property
-    def targets_east_m(self) -> NDArray[np.float64]:
-        """(m, n_targets)."""
-        return self.targets[:, 1]
-
-    @property
-    def targets_course_rad(self) -> NDArray[np.float64]:
-        """(m, n_targets)."""
-        return self.targets[:, 2]
-
-    @property
-    def targets_speed_mps(self) -> NDArray[np.float64]:
-        """(m, n_targets)."""
-        return self.targets[:, 3]
+    times_s = _column("own", 0, "(m,) times (s).")
+    own_north_m = _column("own", 1, "(m,) own ship north (m).")
+    own_east_m = _column("own", 2, "(m,) own ship east (m).")
+    own_course_rad = _column("own", 3, "(m,) own ship course (rad).")
+    own_speed_mps = _column("own", 4, "(m,) own ship speed (m/s).")
+    targets_north_m = _column("targets", 0, "(m, n_targets) north (m).")
+    targets_east_m = _column("targets", 1, "(m, n_targets) east (m).")
+    targets_course_rad = _column("targets", 2, "(m, n_targets) course (rad).")
+    targets_speed_mps = _column("targets", 3, "(m, n_targets) speed (m/s).")
 
     def world(self, j: int) -> World:
         """The world of row ``j`` (row 0: ``first`` itself)."""
