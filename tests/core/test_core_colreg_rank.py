@@ -141,12 +141,19 @@ def test_17a_i_lifted_by_a_give_way_duty_is_not_said_to_be_strained(observation_
     assert p.measures.violation[p.chosen_index, 1] == costs.NO_VIOLATION
     text = explanation_text(explain(p))
     assert "17(a)(i) (the stand-on vessel keeps her course and speed) towards TS2" not in text
+    # the situation line and the run JSON say that 17(a)(i) is set aside, not that the own ship keeps course
+    assert "TS2: crossing from port, own ship stands on, Rule 17(a)(i) (the stand-on vessel keeps her course and " \
+           "speed), set aside while the own ship acts for another vessel" in text
+    assert situation_dict(p, 1)["stand_on_stage"] == "17(a)(i)"
+    assert situation_dict(p, 1)["costed_stand_on_stage"] == "none"
     # standing on for TS2 alone, the same alteration is costed as manoeuvring at 17(a)(i)
     alone = plan(observation_of((0.0, 0.0, 0.0, U), [port_crosser(250.0)]), NOMINAL_MEMORY, PARAMS)
     assert int(alone.costed_stand_on_stage[0]) == enc.STAND_ON_KEEP
     k = alone.candidate_index(p.chosen_course_offset_rad, p.chosen_speed_factor)
     assert alone.measures.violation[k, 0] == costs.VIOLATION_STAND_ON_ACTION
     assert alone.costs["colregs"][k] == PARAMS.kappa
+    assert "set aside" not in explanation_text(explain(alone))
+    assert situation_dict(alone, 0)["costed_stand_on_stage"] == "17(a)(i)"
 
 
 def test_a_port_turn_towards_a_hazard_only_port_side_vessel_breaks_17c(observation_of):

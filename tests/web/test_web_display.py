@@ -127,7 +127,8 @@ def test_pure_functions_in_the_browser(shared: Any, live: LiveServer) -> None:
           overlap,
           note: f.targetNote({ assessed: false, hazard_only: true, unassessed_reason: 'no risk yet' }, 95, 'm'),
           far: f.targetNote({ assessed: false, hazard_only: false, unassessed_reason: 'passed' }, 800, 'm'),
-          stage: f.targetNote({ assessed: true, hazard_only: false, stand_on_stage: '17(a)(i)' }, 300),
+          stage: f.targetNote({ assessed: true, stand_on_stage: '17(a)(i)', costed_stand_on_stage: '17(a)(i)' }, 300),
+          aside: f.targetNote({ assessed: true, stand_on_stage: '17(a)(i)', costed_stand_on_stage: 'none' }, 300),
           nice: [map.niceLength(1000, 'm'), map.niceLength(600, 'nm'), map.niceLength(4000, 'nm')],
         };
     }""")
@@ -149,7 +150,8 @@ def test_pure_functions_in_the_browser(shared: Any, live: LiveServer) -> None:
     assert not r["overlap"]
     assert r["note"] == "not yet assessed (no risk yet) — passes 95 m on the proposed maneuver"
     assert r["far"] == "not yet assessed (passed)"  # no hazard: no CPA along the proposed maneuver
-    assert "17(a)(i)" in r["stage"]
+    assert r["stage"] == "stand-on, Rule 17(a)(i): keeps course and speed"
+    assert r["aside"] == "stand-on, Rule 17(a)(i) set aside while the own ship acts for another vessel"
     assert r["nice"] == [1000, 463, 3704]  # 1 km; 2.5 cables; 2 NM
 
 

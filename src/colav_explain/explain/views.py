@@ -129,6 +129,10 @@ class TargetSituation:
     passed: bool
     """Passed: the range opening, or passed earlier and not assessed again without a new risk of collision
     (``PlannerMemory.passed``)."""
+    free_to_act: bool
+    """Rule 17(a)(i) holds towards this vessel but the planner costed it lifted (``PlanResult.costed_stand_on_stage``):
+    a give-way duty to another vessel, or keeping course and speed running into another's hazard, frees the own
+    ship to act."""
 
     @property
     def opening(self) -> bool:
@@ -168,7 +172,8 @@ def situations(plan: PlanResult) -> tuple[TargetSituation, ...]:
         out.append(TargetSituation(tid, enc.SITUATIONS[code], enc.RULES[code] or None, enc.ROLES[code],
                                    enc.STAND_ON_STAGES[stage], duty_clause(code, stage), bool(plan.assessed[i]),
                                    float(e.range_m[i]), float(e.bearing_rad[i]), float(e.cpa_m[i]),
-                                   float(e.tcpa_s[i]), float(e.tcpa_s[i]) <= 0.0 or tid in plan.memory_out.passed))
+                                   float(e.tcpa_s[i]), float(e.tcpa_s[i]) <= 0.0 or tid in plan.memory_out.passed,
+                                   stage == enc.STAND_ON_KEEP and int(plan.costed_stand_on_stage[i]) != stage))
     return tuple(out)
 
 

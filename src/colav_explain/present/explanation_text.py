@@ -90,6 +90,8 @@ def _situation_line(s: TargetSituation, params: SbmpcParams) -> str:
     else:
         role = w.WORDS["roles"][s.role] if s.situation != "head-on" else ""  # in a head-on both give way
         rule = f", {w.clause(s.clause)}" if s.clause else ""
+        if s.free_to_act:
+            rule += f", {w.WORDS['free_to_act']}"
         head = f"{s.target_id}: {w.WORDS['situations'][s.situation]}{', ' + role if role else ''}{rule}"
     where = f"range {w.distance(s.range_m)}, bearing {w.course(s.bearing_rad)}"
     if s.opening:

@@ -39,6 +39,7 @@ def situation_dict(plan: PlanResult, i: int) -> dict[str, Any]:
         "situation": enc.SITUATIONS[code], "rule": enc.RULES[code] or None, "role": enc.ROLES[code],
         "assessed": bool(plan.assessed[i]), "hazard_only": bool(plan.hazard_only[i]),
         "stand_on_stage": enc.STAND_ON_STAGES[int(plan.stand_on_stage[i])],
+        "costed_stand_on_stage": enc.STAND_ON_STAGES[int(plan.costed_stand_on_stage[i])],
         "unassessed_reason": None if plan.assessed[i] else words.unassessed_reason(
             float(e.tcpa_s[i]) <= 0.0 or plan.observation.targets.ids[i] in plan.memory_out.passed,
             float(e.range_m[i]), plan.params.d_init_m, plan.params.risk_time_s),

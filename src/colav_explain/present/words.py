@@ -59,6 +59,7 @@ WORDS: dict[str, Any] = {
     "decisions": {"maneuver": "first maneuver", "change": "change of maneuver", "return": "return to the route",
                   "none": "no change within the look-ahead"},
     "sides": {"starboard": "starboard", "port": "port"},
+    "free_to_act": "set aside while the own ship acts for another vessel",
     "unassessed": {"passed": "passed", "beyond-range": "beyond the planner's {range} range",
                    "no-risk": "no risk of collision yet: assessed {time} before it comes close"},
 }

@@ -104,7 +104,11 @@ const STAGE_WORDS = {
  * (`factCpaM`).
  */
 export function targetNote(situation, factCpaM, unit = "nm") {
-  if (situation.assessed) return STAGE_WORDS[situation.stand_on_stage] ?? null;
+  if (situation.assessed) {
+    const setAside = situation.stand_on_stage === "17(a)(i)" && situation.costed_stand_on_stage !== "17(a)(i)";
+    if (setAside) return "stand-on, Rule 17(a)(i) set aside while the own ship acts for another vessel";
+    return STAGE_WORDS[situation.stand_on_stage] ?? null;
+  }
   const note = `not yet assessed (${situation.unassessed_reason})`;
   if (!situation.hazard_only || factCpaM == null) return note;
   return `${note} — passes ${distance(factCpaM, unit)} on the proposed maneuver`;
