@@ -151,6 +151,17 @@ def _rules(cpa: Array, side: NDArray[np.int64], crosses_ahead: NDArray[np.bool_]
     return violation, transition
 
 
+def _judge(cpa: Array, side: NDArray[np.int64], crosses_ahead: NDArray[np.bool_], aspect_cpa: Array,
+           encounter: enc.Encounter, contact_m: Array, course_offsets_rad: Array, params: SbmpcParams,
+           assessed: NDArray[np.bool_], stand_on_stage: NDArray[np.int64],
+           maneuvering: NDArray[np.bool_]) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """(k, i) violation and transition codes of the passing geometry at CPA (compiled ``_rules``)."""
+    return _rules(cpa, side, crosses_ahead, aspect_cpa, encounter.situation, encounter.relative_bearing_rad,
+                  encounter.aspect_rad, assessed, stand_on_stage, np.ascontiguousarray(contact_m, dtype=np.float64),
+                  np.ascontiguousarray(course_offsets_rad, dtype=np.float64), maneuvering,
+                  float(params.side_deadband_rad))
+
+
 def measure(pred: OwnPrediction, targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array,
             targets_ve_mps: Array, targets_course_rad: Array, safe_distance_m: Array, contact_m: Array,
             relevant: NDArray[np.bool_],
@@ -171,11 +182,8 @@ def measure(pred: OwnPrediction, targets_north_m: Array, targets_east_m: Array, 
         targets_east_m, targets_vn_mps, targets_ve_mps, np.ascontiguousarray(targets_course_rad, dtype=np.float64),
         float(own_course_rad), safe_distance_m, relevant, params.k_coll, params.p_exponent, params.q_exponent,
         float(speed_ref_mps), params.horizon_s)
-    violation, transition = _rules(cpa, side, crosses_ahead, aspect_cpa, encounter.situation,
-                                   encounter.relative_bearing_rad, encounter.aspect_rad, assessed, stand_on_stage,
-                                   np.ascontiguousarray(contact_m, dtype=np.float64),
-                                   np.ascontiguousarray(course_offsets_rad, dtype=np.float64), maneuvering,
-                                   float(params.side_deadband_rad))
+    violation, transition = _judge(cpa, side, crosses_ahead, aspect_cpa, encounter, contact_m, course_offsets_rad,
+                                   params, assessed, stand_on_stage, maneuvering)
     return Measures(*_readonly(cpa, tcpa, side, crosses_ahead, violation, transition, hazard, hazard_time, tail,
                                tail_time, aspect_cpa))
 
@@ -188,11 +196,8 @@ def rejudge(m: Measures, encounter: enc.Encounter, contact_m: Array, course_offs
     CPA, passing geometry and hazards do not depend on the stages, so they are kept (no second CPA pass); the
     arguments mean what they mean in :func:`measure`.
     """
-    violation, transition = _rules(m.cpa_m, m.side_at_cpa, m.crosses_ahead, m.aspect_at_cpa_rad, encounter.situation,
-                                   encounter.relative_bearing_rad, encounter.aspect_rad, assessed, stand_on_stage,
-                                   np.ascontiguousarray(contact_m, dtype=np.float64),
-                                   np.ascontiguousarray(course_offsets_rad, dtype=np.float64), maneuvering,
-                                   float(params.side_deadband_rad))
+    violation, transition = _judge(m.cpa_m, m.side_at_cpa, m.crosses_ahead, m.aspect_at_cpa_rad, encounter, contact_m,
+                                   course_offsets_rad, params, assessed, stand_on_stage, maneuvering)
     return replace(m, violation=_readonly(violation)[0], transition=_readonly(transition)[0])
 
 

@@ -181,6 +181,16 @@ class _Assessment:
 
 
 @njit(cache=True)
+def _entry_time_s(range_m: float, cpa_m: float, tcpa_s: float, speed_mps: float, ring_m: float) -> float:
+    """When the straight-line track first comes within ``ring_m`` (0: inside now, inf: never); relative speed > 0."""
+    if range_m <= ring_m:
+        return 0.0
+    if cpa_m >= ring_m:
+        return np.inf
+    return tcpa_s - np.sqrt(max(ring_m * ring_m - cpa_m * cpa_m, 0.0)) / speed_mps
+
+
+@njit(cache=True)
 def _assess_kernel(own_north_m: float, own_east_m: float, own_course_rad: float, own_speed_mps: float,
                    own_vn_mps: float, own_ve_mps: float, own_length_m: float, north_m: Array, east_m: Array,
                    course_rad: Array, speed_mps: Array, vn_mps: Array, ve_mps: Array, length_m: Array,
@@ -204,18 +214,8 @@ def _assess_kernel(own_north_m: float, own_east_m: float, own_course_rad: float,
         safe = max(d_safe_m, domain_lengths * length_m[i]) + contact
         dvn, dve = vn_mps[i] - own_vn_mps, ve_mps[i] - own_ve_mps
         speed = max(np.hypot(dvn, dve), 1e-9)
-        entry = np.inf
-        risk_entry = np.inf
-        risk_ring = safe + d_close_m - d_safe_m
-        for ring_index in range(2):
-            ring = safe if ring_index == 0 else risk_ring
-            # when the straight-line track first comes within the ring (0: inside now, inf: never)
-            half_chord = np.sqrt(max(ring * ring - cpa * cpa, 0.0)) / speed
-            t = 0.0 if rng <= ring else (tcpa - half_chord if cpa < ring else np.inf)
-            if ring_index == 0:
-                entry = t
-            else:
-                risk_entry = t
+        entry = _entry_time_s(rng, cpa, tcpa, speed, safe)
+        risk_entry = _entry_time_s(rng, cpa, tcpa, speed, safe + d_close_m - d_safe_m)
         passed = tcpa <= 0.0 and rng > safe
         rings[0, i], rings[1, i], rings[2, i] = contact, safe, entry
         flags[0, i], flags[1, i] = passed, rng < d_init_m and not passed
@@ -371,10 +371,10 @@ def _stand_on_hazard(m: Measures, stage: NDArray[np.int64], keep_index: int) -> 
 def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -> PlanResult:
     """Evaluate every candidate behaviour and choose the cheapest (see module docstring)."""
     own, tg = observation.own, observation.targets
-    a = _assess(observation, params)
-    contact, safe = a.contact_m, a.safe_m
-    encounter, assessed, _ = _encounter(observation, a, memory, params)
-    stage = _stand_on_stages(observation, encounter, assessed, a, memory, params)
+    assessment = _assess(observation, params)
+    contact, safe = assessment.contact_m, assessment.safe_m
+    encounter, assessed, _ = _encounter(observation, assessment, memory, params)
+    stage = _stand_on_stages(observation, encounter, assessed, assessment, memory, params)
     vn, ve = tg.velocity()
     offsets, factors = candidate_grid(params)
     nominal = int(np.flatnonzero((offsets == 0.0) & (factors == 1.0))[0])
@@ -409,7 +409,7 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     give_way_duty = assessed & ((sit == enc.HEAD_ON) | (sit == enc.OVERTAKING) | (sit == enc.CROSSING_GIVE_WAY))
     acting = bool(give_way_duty.any() or (stage > enc.STAND_ON_KEEP).any())
     cost_stage = readonly(np.where(acting & (stage == enc.STAND_ON_KEEP), enc.STAND_ON_NONE, stage), np.int64)
-    held_in_play = _held_in_play(observation, a, memory)
+    held_in_play = _held_in_play(observation, assessment, memory)
     pred = predict(assessed)
     tn, te = predict_targets(tg.north_m, tg.east_m, vn, ve, pred.time_s)
     tn.setflags(write=False)
@@ -462,9 +462,8 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     # runs from the return, so a new maneuver does not follow it within hold_s unless collision-grade)
     changed = offsets[chosen] != memory.course_offset_rad or factors[chosen] != memory.speed_factor
     # passed after being in play (or passed before and not assessed again); kept through an inactive plan
-    gone = a.passed
     was_in_play = set(memory.in_play) | set(dict(memory.situations))
-    passed = tuple(tid for tid, a, g in zip(tg.ids, assessed, gone, strict=True)
+    passed = tuple(tid for tid, a, g in zip(tg.ids, assessed, assessment.passed, strict=True)
                    if not a and (tid in memory.passed or (g and tid in was_in_play)))
     memory_out = PlannerMemory(float(offsets[chosen]), float(factors[chosen]), held, held_stages,
                                observation.time_s if changed else memory_in.changed_at_s,
