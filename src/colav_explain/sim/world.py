@@ -197,12 +197,11 @@ def advance(world: World, course_offset_rad: float, speed_factor: float, dt_s: f
             return Steps.from_worlds(worlds[:-1]), worlds[-1]
         return Steps.from_worlds(worlds), None
     own, tg = world.own, world.targets
-    course, speed = tg.course_rad, tg.speed_mps
     own_rows, target_rows, m = _straight_steps_kernel(
         *own.route.kernel_args(), float(world.time_s), float(own.north_m), float(own.east_m), float(own.course_rad),
         float(own.speed_mps), int(own.leg_index), float(course_offset_rad), float(speed_factor),
         float(own.route.speed_mps), model_constants(own.model), float(dt_s), float(limit_s), int(n_steps), tg.north_m,
-        tg.east_m, course, speed, speed * np.cos(course), speed * np.sin(course))
+        tg.east_m, tg.course_rad, tg.speed_mps, *tg.velocity())
     own_rows.setflags(write=False)
     target_rows.setflags(write=False)
     if m == n_steps:
