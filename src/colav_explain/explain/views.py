@@ -163,6 +163,11 @@ def violation_clause(situation: int, violation: int) -> str:
     return str(enc.RULES[situation])
 
 
+def is_passed(plan: PlanResult, i: int) -> bool:
+    """Target ``i`` is passed: range opening, or passed earlier and held from assessment (``PlannerMemory.passed``)."""
+    return float(plan.encounter.tcpa_s[i]) <= 0.0 or plan.observation.targets.ids[i] in plan.memory_out.passed
+
+
 def situations(plan: PlanResult) -> tuple[TargetSituation, ...]:
     """Every target's situation at the plan's time."""
     e = plan.encounter
@@ -172,7 +177,7 @@ def situations(plan: PlanResult) -> tuple[TargetSituation, ...]:
         out.append(TargetSituation(tid, enc.SITUATIONS[code], enc.RULES[code] or None, enc.ROLES[code],
                                    enc.STAND_ON_STAGES[stage], duty_clause(code, stage), bool(plan.assessed[i]),
                                    float(e.range_m[i]), float(e.bearing_rad[i]), float(e.cpa_m[i]),
-                                   float(e.tcpa_s[i]), float(e.tcpa_s[i]) <= 0.0 or tid in plan.memory_out.passed,
+                                   float(e.tcpa_s[i]), is_passed(plan, i),
                                    stage == enc.STAND_ON_KEEP and int(plan.costed_stand_on_stage[i]) != stage))
     return tuple(out)
 

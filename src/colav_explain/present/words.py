@@ -123,10 +123,10 @@ def requirement(kind: str, target: str | None = None) -> str:
 
 
 
-def unassessed_reason(opening: bool, range_m: float, assess_range_m: float, risk_time_s: float) -> str:
+def unassessed_reason(passed: bool, range_m: float, assess_range_m: float, risk_time_s: float) -> str:
     """Why the planner does not COLREG-assess a target: passed, beyond its range, or no Rule 7 risk yet."""
     table = WORDS["unassessed"]
-    if opening:
+    if passed:
         return str(table["passed"])
     if range_m >= assess_range_m:
         return str(table["beyond-range"]).replace("{range}", distance(assess_range_m))
