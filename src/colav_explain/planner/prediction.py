@@ -23,8 +23,8 @@ from numba import njit
 from numpy.typing import NDArray
 
 from colav_explain.planner.params import SbmpcParams
-from colav_explain.sim.guidance import RouteGeometry, guide_kernel
-from colav_explain.sim.vessel_models import VesselModel, model_constants, rk4_from_velocity
+from colav_explain.sim.guidance import RouteGeometry, guide_kernel, los_direction_kernel
+from colav_explain.sim.vessel_models import VesselModel, model_constants, rk4_turning, small_turns
 
 Array = NDArray[np.float64]
 
@@ -45,29 +45,49 @@ class OwnPrediction:
     """(n_targets,) the targets whose passing released the offsets (the others were not waited for)."""
 
 
+_LANES = 8
+"""The RK4 pass over the candidates runs on a multiple of this many lanes (whole AVX vectors, no scalar tail)."""
+
+
 def node_count(step_s: float, sample_s: float, n_samples: int) -> int:
     """Integration steps needed to cover ``n_samples`` cost samples."""
     return math.ceil(n_samples * sample_s / step_s - 1e-9)
 
 
-@njit(cache=True)
-def _rollout(north_m: float, east_m: float, course_rad: float, speed_mps: float, leg: int,
-             legs: Array, lookahead_m: float, acceptance_radius_m: float, speed_ref_mps: float,
-             constants: tuple[float, float, float, float, float], course_offsets_rad: Array, speed_factors: Array,
-             targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
-             safe_distance_m: Array, answered: NDArray[np.bool_], step_s: float, sample_s: float, n_nodes: int,
-             n_samples: int) -> tuple[Array, Array]:
-    """Positions and velocities (4, n_candidates, n_samples + 1) and return times; see :func:`predict_own`.
+@njit(cache=True, inline="always", error_model="numpy")
+def _released(north_m: float, east_m: float, vn_mps: float, ve_mps: float, back_vn_mps: float, back_ve_mps: float,
+              time_s: float, targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array,
+              targets_ve_mps: Array, safe2_m2: Array, answered: NDArray[np.bool_]) -> bool:
+    """Whether the held offset may be released at this node.
 
-    Only the ``answered`` targets hold the offsets.
+    Every answered target is passed and clear of a ship here at (vn, ve), and resuming (back_vn, back_ve) keeps the
+    straight-line CPA outside d_safe,i (``safe2_m2`` its square).
     """
-    n_cand, n_targets = course_offsets_rad.shape[0], targets_north_m.shape[0]
-    any_answered = False
-    for i in range(n_targets):
-        any_answered = any_answered or answered[i]
-    safe2 = safe_distance_m * safe_distance_m
-    # cubic Hermite basis of every sample on its node interval [idx, idx + 1]; the samples of interval c are
-    # first[c] <= j < first[c + 1] (contiguous: the sampling loop below vectorises)
+    for i in range(targets_north_m.shape[0]):
+        if not answered[i]:
+            continue
+        pn = (targets_north_m[i] + targets_vn_mps[i] * time_s) - north_m
+        pe = (targets_east_m[i] + targets_ve_mps[i] * time_s) - east_m
+        opening = pn * (targets_vn_mps[i] - vn_mps) + pe * (targets_ve_mps[i] - ve_mps)
+        if not (opening > 0.0 and pn * pn + pe * pe > safe2_m2[i]):
+            return False
+        # resuming the route: the straight-line CPA from here must stay outside d_safe,i
+        wn, we = targets_vn_mps[i] - back_vn_mps, targets_ve_mps[i] - back_ve_mps
+        closing, w2 = -(pn * wn + pe * we), wn * wn + we * we
+        if closing > 0.0 and w2 > 0.0:
+            tc = closing / w2
+            if (pn + wn * tc) ** 2 + (pe + we * tc) ** 2 <= safe2_m2[i]:
+                return False
+    return True
+
+
+@njit(cache=True, error_model="numpy")
+def _hermite_basis(step_s: float, sample_s: float, n_nodes: int, n_samples: int) -> tuple[Array, NDArray[np.int64]]:
+    """Cubic Hermite basis (6, n_samples + 1) of every sample on its node interval, and the interval starts.
+
+    Rows h00, h10·h, h01, h11·h (positions), s and 1 − s (velocities, linear); the samples of interval a are
+    first[a] <= j < first[a + 1] (contiguous, so that the sampling loop vectorises).
+    """
     basis = np.empty((6, n_samples + 1))
     first = np.zeros(n_nodes + 1, dtype=np.int64)
     last_interval = max(n_nodes - 1, 0)
@@ -81,53 +101,92 @@ def _rollout(north_m: float, east_m: float, course_rad: float, speed_mps: float,
         first[idx + 1] += 1
     for c in range(n_nodes):
         first[c + 1] += first[c]
-    nodes = np.empty((4, n_nodes + 1))
-    out = np.empty((4, n_cand, n_samples + 1))
-    return_time = np.full(n_cand, np.inf)
+    return basis, first
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _advance(north: Array, east: Array, course: Array, cos_course: Array, sin_course: Array, speed: Array,
+             course_cmd: Array, speed_cmd: Array, constants: tuple[float, float, float, float, float], step_s: float,
+             large_turns: bool) -> None:
+    """One RK4 step of every candidate, in place (:func:`rk4_turning`).
+
+    Without ``large_turns`` the step has no call and no branch, and LLVM vectorises this loop.
+    """
+    for k in range(north.shape[0]):
+        north[k], east[k], course[k], cos_course[k], sin_course[k], speed[k] = rk4_turning(
+            north[k], east[k], course[k], cos_course[k], sin_course[k], speed[k], course_cmd[k], speed_cmd[k],
+            constants, step_s, large_turns)
+
+
+@njit(cache=True, error_model="numpy")
+def _rollout(north_m: float, east_m: float, course_rad: float, speed_mps: float, leg: int,
+             legs: Array, lookahead_m: float, acceptance_radius_m: float, speed_ref_mps: float,
+             constants: tuple[float, float, float, float, float], course_offsets_rad: Array, speed_factors: Array,
+             targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
+             safe_distance_m: Array, answered: NDArray[np.bool_], step_s: float, sample_s: float, n_nodes: int,
+             n_samples: int) -> tuple[Array, Array]:
+    """Positions and velocities (4, n_candidates, n_samples + 1) and return times; see :func:`predict_own`.
+
+    Only the ``answered`` targets hold the offsets. The candidates advance in lock-step: at each node a scalar
+    pass over them (node, LOS and leg switching, release of the offset), then one RK4 step of all of them
+    (:func:`_advance`, vectorised when no turn can exceed ``SMALL_TURN_RAD``).
+    """
+    n_cand = course_offsets_rad.shape[0]
+    # the RK4 pass runs over whole vectors of lanes (the lanes past n_cand repeat the start and are dropped)
+    n_lanes = -(-n_cand // _LANES) * _LANES
+    any_answered = False
+    for i in range(targets_north_m.shape[0]):
+        any_answered = any_answered or answered[i]
+    safe2 = safe_distance_m * safe_distance_m
+    basis, first = _hermite_basis(step_s, sample_s, n_nodes, n_samples)
+    north, east, course = np.full(n_lanes, north_m), np.full(n_lanes, east_m), np.full(n_lanes, course_rad)
+    cos_course, sin_course = np.full(n_lanes, np.cos(course_rad)), np.full(n_lanes, np.sin(course_rad))
+    speed, active_leg = np.full(n_lanes, speed_mps), np.full(n_cand, leg)
+    offset, factor = course_offsets_rad.copy(), speed_factors.copy()
+    course_cmd, speed_cmd = np.full(n_lanes, course_rad), np.full(n_lanes, speed_mps)
+    held = np.empty(n_cand, dtype=np.bool_)
     for k in range(n_cand):
-        north, east, course, speed, active_leg = north_m, east_m, course_rad, speed_mps, leg
-        offset, factor = course_offsets_rad[k], speed_factors[k]
-        held = offset != 0.0 or factor != 1.0
-        for c in range(n_nodes + 1):
-            vn, ve = speed * np.cos(course), speed * np.sin(course)
-            nodes[0, c], nodes[1, c], nodes[2, c], nodes[3, c] = north, east, vn, ve
+        held[k] = any_answered and (offset[k] != 0.0 or factor[k] != 1.0)
+    small = small_turns(constants, step_s)
+    nodes = np.empty((4, n_nodes + 1, n_cand))
+    return_time = np.full(n_cand, np.inf)
+    for c in range(n_nodes + 1):
+        t = c * step_s
+        for k in range(n_cand):
+            vn, ve = speed[k] * cos_course[k], speed[k] * sin_course[k]
+            nodes[0, c, k], nodes[1, c, k], nodes[2, c, k], nodes[3, c, k] = north[k], east[k], vn, ve
             if c == n_nodes:
-                break
-            course_ref, active_leg = guide_kernel(legs, lookahead_m, acceptance_radius_m, north, east, active_leg)
-            if held and any_answered:
-                t = c * step_s
-                back_vn, back_ve = speed_ref_mps * np.cos(course_ref), speed_ref_mps * np.sin(course_ref)
-                passed = True
-                for i in range(n_targets):
-                    if not answered[i]:
-                        continue
-                    pn = (targets_north_m[i] + targets_vn_mps[i] * t) - north
-                    pe = (targets_east_m[i] + targets_ve_mps[i] * t) - east
-                    opening = pn * (targets_vn_mps[i] - vn) + pe * (targets_ve_mps[i] - ve)
-                    if not (opening > 0.0 and pn * pn + pe * pe > safe2[i]):
-                        passed = False
-                        break
-                    # resuming the route: the straight-line CPA from here must stay outside d_safe,i
-                    wn, we = targets_vn_mps[i] - back_vn, targets_ve_mps[i] - back_ve
-                    closing, w2 = -(pn * wn + pe * we), wn * wn + we * we
-                    if closing > 0.0 and w2 > 0.0:
-                        tc = closing / w2
-                        if (pn + wn * tc) ** 2 + (pe + we * tc) ** 2 <= safe2[i]:
-                            passed = False
-                            break
-                if passed:
-                    held, return_time[k], offset, factor = False, t, 0.0, 1.0
-            north, east, course, speed = rk4_from_velocity(north, east, course, speed, vn, ve, course_ref + offset,
-                                                           speed_ref_mps * factor, constants, step_s)
-        for a in range(last_interval + 1):
-            n_a, e_a, vn_a, ve_a = nodes[0, a], nodes[1, a], nodes[2, a], nodes[3, a]
-            n_b, e_b, vn_b, ve_b = nodes[0, a + 1], nodes[1, a + 1], nodes[2, a + 1], nodes[3, a + 1]
-            for j in range(first[a], first[a + 1]):
-                h00, h10, h01, h11, w, w0 = basis[0, j], basis[1, j], basis[2, j], basis[3, j], basis[4, j], basis[5, j]
-                out[0, k, j] = h00 * n_a + h10 * vn_a + h01 * n_b + h11 * vn_b
-                out[1, k, j] = h00 * e_a + h10 * ve_a + h01 * e_b + h11 * ve_b
-                out[2, k, j] = w0 * vn_a + w * vn_b
-                out[3, k, j] = w0 * ve_a + w * ve_b
+                continue
+            course_ref, active_leg[k] = guide_kernel(legs, lookahead_m, acceptance_radius_m, north[k], east[k],
+                                                     active_leg[k])
+            if held[k]:
+                back_cos, back_sin = los_direction_kernel(legs, lookahead_m, north[k], east[k], active_leg[k])
+                if _released(north[k], east[k], vn, ve, speed_ref_mps * back_cos, speed_ref_mps * back_sin, t,
+                             targets_north_m, targets_east_m, targets_vn_mps, targets_ve_mps, safe2, answered):
+                    held[k], return_time[k], offset[k], factor[k] = False, t, 0.0, 1.0
+            course_cmd[k], speed_cmd[k] = course_ref + offset[k], speed_ref_mps * factor[k]
+        if c == n_nodes:
+            break
+        if small:
+            _advance(north, east, course, cos_course, sin_course, speed, course_cmd, speed_cmd, constants, step_s,
+                     False)
+        else:
+            _advance(north, east, course, cos_course, sin_course, speed, course_cmd, speed_cmd, constants, step_s,
+                     True)
+    out = np.empty((4, n_cand, n_samples + 1))
+    b0, b1, b2, b3, b4, b5 = basis[0], basis[1], basis[2], basis[3], basis[4], basis[5]
+    for k in range(n_cand):
+        o0, o1, o2, o3 = out[0, k], out[1, k], out[2, k], out[3, k]
+        for a in range(max(n_nodes - 1, 0) + 1):
+            n_a, e_a, vn_a, ve_a = nodes[0, a, k], nodes[1, a, k], nodes[2, a, k], nodes[3, a, k]
+            n_b, e_b, vn_b, ve_b = nodes[0, a + 1, k], nodes[1, a + 1, k], nodes[2, a + 1, k], nodes[3, a + 1, k]
+            # unsigned sample indices: no negative-index wrap-around, so that LLVM vectorises the loop
+            for j in range(np.uint64(first[a]), np.uint64(first[a + 1])):
+                h00, h10, h01, h11, w, w0 = b0[j], b1[j], b2[j], b3[j], b4[j], b5[j]
+                o0[j] = h00 * n_a + h10 * vn_a + h01 * n_b + h11 * vn_b
+                o1[j] = h00 * e_a + h10 * ve_a + h01 * e_b + h11 * ve_b
+                o2[j] = w0 * vn_a + w * vn_b
+                o3[j] = w0 * ve_a + w * ve_b
     return out, return_time
 
 

@@ -95,6 +95,21 @@ def los_kernel(legs: Array, lookahead_m: float, north_m: float, east_m: float, l
     return legs[leg, ANGLE] - np.arctan(cross / lookahead_m)
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def los_direction_kernel(legs: Array, lookahead_m: float, north_m: float, east_m: float,
+                         leg: int) -> tuple[float, float]:
+    """The direction (cos χ_d, sin χ_d) of the LOS course reference of :func:`los_kernel`, without trigonometry.
+
+    With x = e / Δ, χ_d = α − atan x, cos(atan x) = 1 / √(1 + x²) and sin(atan x) = x / √(1 + x²), so
+    cos χ_d = (cos α + x sin α) / √(1 + x²) and sin χ_d = (sin α − x cos α) / √(1 + x²).
+    """
+    _, cross = leg_kernel(legs, leg, north_m, east_m)
+    x = cross / lookahead_m
+    ca, sa = legs[leg, COS], legs[leg, SIN]
+    scale = 1.0 / np.sqrt(1.0 + x * x)
+    return (ca + x * sa) * scale, (sa - x * ca) * scale
+
+
 @njit(cache=True, inline="always")
 def guide_kernel(legs: Array, lookahead_m: float, acceptance_radius_m: float, north_m: float, east_m: float,
                  leg: int) -> tuple[float, int]:

@@ -13,6 +13,7 @@ rollout calls directly: the simulator and the prediction integrate with the same
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -91,63 +92,141 @@ def model_constants(model: VesselModel) -> tuple[float, float, float, float, flo
             model.max_acceleration_mps2, model.max_speed_mps)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _clip(value: float, low: float, high: float) -> float:
     """min(max(value, low), high) with numpy's minimum/maximum choice of operand."""
     value = value if value >= low else low
     return value if value <= high else high
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always", error_model="numpy")
 def wrap_kernel(angle_rad: float) -> float:
-    """(angle + π) mod 2π − π, as ``units.wrap_to_pi``, skipping the modulo when the angle is already in range."""
+    """(angle + π) mod 2π − π, as ``units.wrap_to_pi``, without a branch (so that loops over ships vectorise).
+
+    With s = angle + π the result is s − ⌊s / 2π⌋·2π − π: for s in [0, 2π) that is s − π, and for s in
+    [−2π, 0) or [2π, 4π) it is s ± 2π, the same operations as the modulo's there, so the results are numpy's bit
+    for bit for |angle| < 3π (the only angles wrapped: differences of two courses within ±3π/2).
+    """
     shifted = angle_rad + np.pi
-    if 0.0 <= shifted < _TWO_PI:
-        return shifted - np.pi
-    return shifted % _TWO_PI - np.pi
+    return shifted - np.floor(shifted / _TWO_PI) * _TWO_PI - np.pi
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always", error_model="numpy")
+def _wrap_once(angle_rad: float) -> float:
+    """:func:`wrap_kernel` for |angle| < 3π with two selects instead of a division (the same operations there)."""
+    shifted = angle_rad + np.pi
+    shifted = shifted - _TWO_PI if shifted >= _TWO_PI else shifted
+    shifted = shifted + _TWO_PI if shifted < 0.0 else shifted
+    return shifted - np.pi
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _rates_from_error(course_error_rad: float, speed_mps: float, speed_cmd_mps: float,
+                      constants: tuple[float, float, float, float, float]) -> tuple[float, float]:
+    """Course rate (rad/s) and acceleration (m/s²) given the wrapped course error χ_d − χ."""
+    t_course, t_speed, r_max, a_max, u_max = constants
+    target = _clip(speed_cmd_mps, 0.0, u_max)
+    return (_clip(course_error_rad * (1.0 / t_course), -r_max, r_max),
+            _clip((target - speed_mps) * (1.0 / t_speed), -a_max, a_max))
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def rates_kernel(course_rad: float, speed_mps: float, course_cmd_rad: float, speed_cmd_mps: float,
                  constants: tuple[float, float, float, float, float]) -> tuple[float, float]:
     """Course rate (rad/s) and acceleration (m/s²) for one ship; ``constants`` from :func:`model_constants`."""
-    t_course, t_speed, r_max, a_max, u_max = constants
-    error = wrap_kernel(course_cmd_rad - course_rad)
-    target = _clip(speed_cmd_mps, 0.0, u_max)
-    return (_clip(error * (1.0 / t_course), -r_max, r_max),
-            _clip((target - speed_mps) * (1.0 / t_speed), -a_max, a_max))
+    return _rates_from_error(wrap_kernel(course_cmd_rad - course_rad), speed_mps, speed_cmd_mps, constants)
+
+
+SMALL_TURN_RAD = 1.0
+"""Largest |δ| for which :func:`turn_kernel` rotates by its Taylor polynomials; beyond, it calls the C library."""
+_SIN_TAYLOR = tuple((-1.0) ** m / math.factorial(2 * m + 1) for m in range(9))
+"""(-1)^m / (2m + 1)!, m = 0…8: sin δ to the δ¹⁷ term. The series alternates with falling terms for |δ| ≤ 1, so the
+truncation error is at most the first term left out, |δ|¹⁹ / 19! ≤ 8.3e-18."""
+_COS_TAYLOR = tuple((-1.0) ** m / math.factorial(2 * m) for m in range(10))
+"""(-1)^m / (2m)!, m = 0…9: cos δ to the δ¹⁸ term; truncation error at most |δ|²⁰ / 20! ≤ 4.2e-19 for |δ| ≤ 1."""
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def turn_kernel(cos_rad: float, sin_rad: float, turn_rad: float, large: bool) -> tuple[float, float]:
+    """cos(χ + δ) and sin(χ + δ) from cos χ, sin χ and the turn δ (rad), without evaluating cos χ or sin χ.
+
+    For |δ| ≤ :data:`SMALL_TURN_RAD` cos δ and sin δ are Taylor polynomials (Horner in δ², within ~2 ulp of the C
+    library's); larger turns call the C library if ``large`` (pass False only when |δ| ≤ SMALL_TURN_RAD is
+    certain: the kernel is then free of calls and branches). A rollout carries (cos χ, sin χ) this way.
+    """
+    if not large or abs(turn_rad) <= SMALL_TURN_RAD:
+        # Estrin's scheme in y = δ²: pairs, then pairs of pairs (a shorter chain of dependent operations than
+        # Horner's, the same operation count)
+        y = turn_rad * turn_rad
+        y2 = y * y
+        y4 = y2 * y2
+        s, c = _SIN_TAYLOR, _COS_TAYLOR
+        sin_d = turn_rad * ((s[0] + s[1] * y) + y2 * (s[2] + s[3] * y)
+                            + y4 * ((s[4] + s[5] * y) + y2 * (s[6] + s[7] * y) + y4 * s[8]))
+        cos_d = ((c[0] + c[1] * y) + y2 * (c[2] + c[3] * y)
+                 + y4 * ((c[4] + c[5] * y) + y2 * (c[6] + c[7] * y) + y4 * (c[8] + c[9] * y)))
+    else:
+        cos_d, sin_d = np.cos(turn_rad), np.sin(turn_rad)
+    return cos_rad * cos_d - sin_rad * sin_d, sin_rad * cos_d + cos_rad * sin_d
+
+
+@njit(cache=True, inline="always")
+def small_turns(constants: tuple[float, float, float, float, float], dt_s: float) -> bool:
+    """No turn of an RK4 step of ``dt_s`` can exceed :data:`SMALL_TURN_RAD` (r_max·dt_s ≤ SMALL_TURN_RAD)."""
+    return constants[2] * dt_s <= SMALL_TURN_RAD
 
 
 @njit(cache=True)
 def rk4_kernel(north_m: float, east_m: float, course_rad: float, speed_mps: float, course_cmd_rad: float,
                speed_cmd_mps: float, constants: tuple[float, float, float, float, float],
                dt_s: float) -> tuple[float, float, float, float]:
-    """One RK4 step for one ship (see :func:`rk4_step`); the simulator and the planner's rollouts both use it."""
-    return rk4_from_velocity(north_m, east_m, course_rad, speed_mps, speed_mps * np.cos(course_rad),
-                             speed_mps * np.sin(course_rad), course_cmd_rad, speed_cmd_mps, constants, dt_s)
+    """One RK4 step for one ship (see :func:`rk4_step`): :func:`rk4_turning` from cos χ and sin χ of the state."""
+    north, east, course, _, _, speed = rk4_turning(north_m, east_m, course_rad, np.cos(course_rad),
+                                                   np.sin(course_rad), speed_mps, course_cmd_rad, speed_cmd_mps,
+                                                   constants, dt_s, True)
+    return north, east, course, speed
 
 
-@njit(cache=True)
-def rk4_from_velocity(north_m: float, east_m: float, course_rad: float, speed_mps: float, vn_mps: float,
-                      ve_mps: float, course_cmd_rad: float, speed_cmd_mps: float,
-                      constants: tuple[float, float, float, float, float],
-                      dt_s: float) -> tuple[float, float, float, float]:
-    """:func:`rk4_kernel` given the velocity (U cos χ, U sin χ) at the start, which a rollout has at hand."""
+@njit(cache=True, inline="always", error_model="numpy")
+def rk4_turning(north_m: float, east_m: float, course_rad: float, cos_course: float, sin_course: float,
+                speed_mps: float, course_cmd_rad: float, speed_cmd_mps: float,
+                constants: tuple[float, float, float, float, float], dt_s: float,
+                large_turns: bool) -> tuple[float, float, float, float, float, float]:
+    """One RK4 step given cos χ and sin χ at the start: (north_m, east_m, course_rad, cos, sin, speed_mps) after it.
+
+    The stage courses are χ + δ with δ the stage's turn, their direction cosines rotated from the start's
+    (:func:`turn_kernel`), and so is the returned (cos, sin) of the new course: a rollout carries them from step
+    to step instead of evaluating cos and sin of every stage. The simulator and the planner's rollouts both use it.
+    Every turn δ is at most r_max·dt_s (the rates are clipped to ±r_max and the step's turn is their weighted
+    mean), so ``large_turns`` may be False when :func:`small_turns` holds: the step is then free of calls and
+    branches, and a loop of steps over ships vectorises.
+    """
     half = 0.5 * dt_s
     c1, u1 = course_rad, speed_mps
-    r1, a1 = rates_kernel(c1, u1, course_cmd_rad, speed_cmd_mps, constants)
-    c2, u2 = c1 + half * r1, u1 + half * a1
-    r2, a2 = rates_kernel(c2, u2, course_cmd_rad, speed_cmd_mps, constants)
-    c3, u3 = c1 + half * r2, u1 + half * a2
-    r3, a3 = rates_kernel(c3, u3, course_cmd_rad, speed_cmd_mps, constants)
-    c4, u4 = c1 + dt_s * r3, u1 + dt_s * a3
-    r4, a4 = rates_kernel(c4, u4, course_cmd_rad, speed_cmd_mps, constants)
+    # the stage course errors wrap(χ_d − χ − δ) as wrap(e1 − δ), e1 = wrap(χ_d − χ): with |δ| <= 1 (not
+    # large_turns) e1 − δ lies within ±3π and one ±2π is all the wrapping it can need
+    e1 = wrap_kernel(course_cmd_rad - c1)
+    r1, a1 = _rates_from_error(e1, u1, speed_cmd_mps, constants)
+    d2, u2 = half * r1, u1 + half * a1
+    r2, a2 = _rates_from_error(wrap_kernel(e1 - d2) if large_turns else _wrap_once(e1 - d2), u2, speed_cmd_mps,
+                               constants)
+    d3, u3 = half * r2, u1 + half * a2
+    r3, a3 = _rates_from_error(wrap_kernel(e1 - d3) if large_turns else _wrap_once(e1 - d3), u3, speed_cmd_mps,
+                               constants)
+    d4, u4 = dt_s * r3, u1 + dt_s * a3
+    r4, a4 = _rates_from_error(wrap_kernel(e1 - d4) if large_turns else _wrap_once(e1 - d4), u4, speed_cmd_mps,
+                               constants)
+    cos2, sin2 = turn_kernel(cos_course, sin_course, d2, large_turns)
+    cos3, sin3 = turn_kernel(cos_course, sin_course, d3, large_turns)
+    cos4, sin4 = turn_kernel(cos_course, sin_course, d4, large_turns)
     sixth = dt_s / 6.0
-    vn = vn_mps + 2.0 * u2 * np.cos(c2) + 2.0 * u3 * np.cos(c3) + u4 * np.cos(c4)
-    ve = ve_mps + 2.0 * u2 * np.sin(c2) + 2.0 * u3 * np.sin(c3) + u4 * np.sin(c4)
-    course = wrap_kernel(c1 + sixth * (r1 + 2.0 * r2 + 2.0 * r3 + r4))
+    vn = u1 * cos_course + 2.0 * u2 * cos2 + 2.0 * u3 * cos3 + u4 * cos4
+    ve = u1 * sin_course + 2.0 * u2 * sin2 + 2.0 * u3 * sin3 + u4 * sin4
+    turn = sixth * (r1 + 2.0 * r2 + 2.0 * r3 + r4)
+    cos_new, sin_new = turn_kernel(cos_course, sin_course, turn, large_turns)
     speed = u1 + sixth * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
-    return north_m + sixth * vn, east_m + sixth * ve, course, speed if speed >= 0.0 else 0.0
+    return (north_m + sixth * vn, east_m + sixth * ve, wrap_kernel(c1 + turn), cos_new, sin_new,
+            speed if speed >= 0.0 else 0.0)
 
 
 @njit(cache=True)
