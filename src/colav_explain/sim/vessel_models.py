@@ -7,8 +7,9 @@ State (north_m, east_m, course_rad, speed_mps); command (course_cmd_rad, speed_c
     dU/dt = sat((sat(U_d, 0, U_max) − U) / T_U, ±a_max).
 
 ``rates`` and ``rk4_step`` accept scalars or arrays of any (matching) shape and never modify their inputs.
-Both run the compiled one-ship kernels ``rates_kernel`` and ``rk4_kernel`` (numba), which the planner's
-rollout calls directly: the simulator and the prediction integrate with the same code.
+Both run the compiled one-ship kernels ``rates_kernel`` and ``rk4_kernel`` (numba). ``rk4_kernel`` is
+``rk4_turning`` from cos χ and sin χ of the state; the planner's rollout calls ``rk4_turning`` directly, carrying
+(cos χ, sin χ) from step to step: the simulator and the prediction integrate with the same code.
 """
 
 from __future__ import annotations
