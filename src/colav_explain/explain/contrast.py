@@ -132,7 +132,13 @@ def _measure(plan: PlanResult, name: str, k: int, j: int) -> dict[str, Any]:
         labels = costs.VIOLATIONS if name == "colregs" else costs.TRANSITIONS
         if not ids:
             return {"kind": name, "target": None}
-        i = _target_with_largest((codes[j] != 0).astype(float) - (codes[k] != 0) + 2.0 * (codes[j] != codes[k]), plan)
+        # the target that makes the term's difference, in its direction: where the candidate that costs more
+        # breaks the heavier rule (colregs, summed over targets) or makes the transition
+        weight = (costs.violation_weights(m, plan.encounter.situation, plan.params) if name == "colregs"
+                  else (codes != 0).astype(float))
+        worse, better = (k, j) if plan.costs[name][k] > plan.costs[name][j] else (j, k)
+        gap = weight[worse] - weight[better] + 1e-9 * (codes[j] != codes[k])
+        i = max(range(len(ids)), key=lambda t: (gap[t], bool(plan.assessed[t]), -t))
         sit = int(plan.encounter.situation[i])
         out: dict[str, Any] = {"kind": name, "target": ids[i], "rule": enc.RULES[sit] or None,
                                "situation": enc.SITUATIONS[sit],
@@ -144,14 +150,21 @@ def _measure(plan: PlanResult, name: str, k: int, j: int) -> dict[str, Any]:
         return out
     chi, u, ref = plan.course_offsets_rad, plan.speed_factors, plan.speed_ref_mps
     last = plan.memory_in
+    autopilot = float(plan.course_ref_rad) % (2.0 * math.pi)
     if name == "speed_deviation":
-        return {"kind": "speed_offset", "ref_mps": ref, "fact_mps": (u[k] - 1.0) * ref, "foil_mps": (u[j] - 1.0) * ref}
+        return {"kind": "speed_offset", "ref_mps": ref, "own_mps": float(plan.observation.own.speed_mps),
+                "fact_mps": (u[k] - 1.0) * ref, "foil_mps": (u[j] - 1.0) * ref}
     if name == "course_deviation":
-        return {"kind": "course_offset", "fact_rad": float(chi[k]), "foil_rad": float(chi[j])}
+        return {"kind": "course_offset", "autopilot_course_rad": autopilot, "fact_rad": float(chi[k]),
+                "foil_rad": float(chi[j])}
+    # the changes are counted from the orders in force, or from the autopilot's references when the planner is at
+    # rest (PlanResult.active False: its memory is reset, and in_force_* are the references)
+    reference = "in_force" if plan.active else "autopilot"
     if name == "speed_change":
-        return {"kind": "speed_change", "ref_mps": ref, "fact_mps": (u[k] - last.speed_factor) * ref,
-                "foil_mps": (u[j] - last.speed_factor) * ref}
-    return {"kind": "course_change", "fact_rad": float(chi[k] - last.course_offset_rad),
+        return {"kind": "speed_change", "reference": reference, "ref_mps": ref, "in_force_mps": last.speed_factor * ref,
+                "fact_mps": (u[k] - last.speed_factor) * ref, "foil_mps": (u[j] - last.speed_factor) * ref}
+    return {"kind": "course_change", "reference": reference, "autopilot_course_rad": autopilot,
+            "in_force_rad": float(last.course_offset_rad), "fact_rad": float(chi[k] - last.course_offset_rad),
             "foil_rad": float(chi[j] - last.course_offset_rad)}
 
 

@@ -7,6 +7,8 @@ trade-offs say what the foil does better. Every number goes through ``present.wo
 
 from __future__ import annotations
 
+from typing import Any
+
 from colav_explain.explain.api import Decision, Explanation, Foil, Unavailable
 from colav_explain.explain.contrast import Contrast, CpaTradeOff, TermContrast
 from colav_explain.explain.timing import Timing
@@ -27,14 +29,19 @@ def _cap(text: str) -> str:
     return text[:1].upper() + text[1:]
 
 
-def turn_word(c: Candidate) -> str:
-    """The turn as an order: 'alter course 45° to starboard, to 045°', 'hold course 357°', 'follow the route...'."""
+def turn_word(c: Candidate, route: str = "follow the route") -> str:
+    """The turn as an order from the heading: 'alter course 45° to starboard, to 045°', 'hold course 357°'.
+
+    The nominal is '{route} (course 000°)' within 5° of the heading, else '{route}: alter course ...', never
+    'hold course'.
+    """
+    if c.nominal and c.holds_course:
+        return f"{route} (course {w.course(c.course_rad)})"
     if c.holds_course:
         return f"hold course {w.course(c.course_rad)}"
-    if c.nominal:
-        return f"follow the route (course {w.course(c.course_rad)})"
     side = "starboard" if c.turn_rad > 0 else "port"
-    return f"alter course {w.angle(c.turn_rad)} to {side}, to {w.course(c.course_rad)}"
+    turn = f"alter course {w.angle(c.turn_rad)} to {side}, to {w.course(c.course_rad)}"
+    return f"{route}: {turn}" if c.nominal else turn
 
 
 def _speed_word(c: Candidate, d: Decision) -> str:
@@ -45,29 +52,13 @@ def _speed_word(c: Candidate, d: Decision) -> str:
     return f"{'slow' if c.speed_mps < d.speed_mps else 'increase'} to {w.speed(c.speed_mps)}"
 
 
-def order(c: Candidate, d: Decision) -> str:
+def order(c: Candidate, d: Decision, route: str = "follow the route") -> str:
     """'alter course 45° to starboard, to 045°, keep 15.6 kn'; 'stop'; 'follow the route (course 327°), ...'."""
-    if c.stops and c.holds_course:
+    if c.stops and c.holds_course and not c.nominal:
         return "stop"
     if c.stops:
-        return f"{turn_word(c)}, and stop"
-    return f"{turn_word(c)}, {_speed_word(c, d)}"
-
-
-_GERUNDS = (("alter ", "altering "), ("hold ", "holding "), ("follow ", "following "), ("keep ", "keeping "),
-            ("slow ", "slowing "), ("increase ", "increasing "), ("stop", "stopping"))
-
-
-def gerund(c: Candidate, d: Decision) -> str:
-    """The order as an alternative: 'altering course 30° to port, to 327°, keeping 15.6 kn'."""
-    parts = []
-    for part in order(c, d).split(", "):
-        for verb, ing in _GERUNDS:
-            if part.startswith(verb) or part.startswith("and " + verb):
-                part = part.replace(verb, ing, 1)
-                break
-        parts.append(part)
-    return ", ".join(parts)
+        return f"{turn_word(c, route)}, and stop"
+    return f"{turn_word(c, route)}, {_speed_word(c, d)}"
 
 
 def _who(p: TargetPass) -> str:
@@ -111,8 +102,8 @@ def _headline(e: Explanation) -> str:
         return (f"No change of maneuver within the next {w.seconds(d.limit_s)}: the CAS {keeps} — "
                 f"{order(fact, d)} ({when}).")
     prefix = f"In {w.seconds(d.lead_time_s)} ({when})" if d.lead_time_s >= 1.0 else f"Now ({when})"
-    what = "return to the route: " if d.kind == "return" else ""
-    return f"{prefix} the CAS will {what}{order(fact, d)}."
+    route = "return to the route" if d.kind == "return" else "follow the route"
+    return f"{prefix} the CAS will {order(fact, d, route)}."
 
 
 def _prediction(e: Explanation) -> list[str]:
@@ -131,58 +122,191 @@ def _prediction(e: Explanation) -> list[str]:
 
 def reason(t: TermContrast, foil_noun: str) -> str:
     """Why the fact is better on term ``t``, with its semantic measure (a noun phrase)."""
+    return _phrase(t, foil_noun, better=True)
+
+
+def cost(t: TermContrast, foil_noun: str) -> str:
+    """What the fact gives up on term ``t`` (the foil is better there), in the right direction (a noun phrase)."""
+    return _phrase(t, foil_noun, better=False)
+
+
+def _phrase(t: TermContrast, foil: str, better: bool) -> str:
     m = t.measure
     if t.name == "collision":
-        return (f"a lower collision risk with {m['target']} (predicted CPA {w.distance(m['fact_m'])}"
-                f"{_in(m['fact_tcpa_s'])}instead of {w.distance(m['foil_m'])}{_in(m['foil_tcpa_s']).rstrip()})")
+        return _collision(m, better)
     if t.name == "colregs":
-        return f"keeping {w.clause(m['foil_clause'])} towards {m['target']}, which {foil_noun} breaks by {m['foil']}"
+        return _colregs(m, foil, better)
     if t.name == "transition":
-        return f"no {m['foil']} with {m['target']}"
-    if t.name == "speed_deviation":
-        return f"keeping {w.speed(m['ref_mps'] + m['fact_mps'])} instead of {_slowing(m['ref_mps'] + m['foil_mps'])}"
-    if t.name == "course_deviation":
-        return (f"a course closer to the route ({w.angle(m['fact_rad'])} off the route's course instead of "
-                f"{w.angle(m['foil_rad'])})")
-    what, fact, foil = _change(t)
-    if fact is None:
-        return f"keeping the {what} in force instead of changing it by {foil}"
-    return f"a smaller change of {what} ({fact} instead of {foil})"
+        moved = w.transition(m["foil" if better else "fact"], m["target"])
+        return f"no {moved}, which {foil} makes" if better else f"a {moved}"
+    return {"speed_deviation": _speed_deviation, "course_deviation": _course_deviation,
+            "speed_change": _speed_change, "course_change": _course_change}[t.name](m, foil, better)
 
 
 def _in(tcpa_s: float) -> str:
-    return f" in {w.seconds(tcpa_s)} " if tcpa_s > 0 else " "
+    return f" in {w.seconds(tcpa_s)}" if tcpa_s > 0 else ""
 
 
-def _slowing(speed_mps: float) -> str:
-    return "stopping" if speed_mps <= 0 else f"slowing to {w.speed(speed_mps)}"
+def _collision(m: dict[str, Any], better: bool) -> str:
+    fact = f"{w.distance(m['fact_m'])}{_in(m['fact_tcpa_s'])}"
+    foil = f"{w.distance(m['foil_m'])}{_in(m['foil_tcpa_s'])}"
+    if better:
+        return f"a lower collision risk with {m['target']} (predicted CPA {fact} instead of {foil})"
+    return f"passing {m['target']} closer: predicted CPA {fact} instead of {foil}"  # listed only when it is closer
 
 
-def _change(t: TermContrast) -> tuple[str, str | None, str]:
-    """A speed or course-offset change term: what changes, the fact's change (None: no change), the foil's."""
-    m = t.measure
-    unit, key, what = (w.speed, "mps", "speed") if t.name == "speed_change" else (w.angle, "rad", "course offset")
-    fact = None if abs(m[f"fact_{key}"]) < 1e-9 else unit(abs(m[f"fact_{key}"]))
-    return what, fact, unit(abs(m[f"foil_{key}"]))
+def _colregs(m: dict[str, Any], foil: str, better: bool) -> str:
+    """The rule the costlier of the two breaks towards the measure's target, and what the other does there."""
+    target = m["target"]
+    if better:
+        foil_breaks = f"{w.clause(m['foil_clause'])} by {m['foil']}"
+        if m["fact"] is None:
+            return f"compliance with {w.clause(m['foil_clause'])} towards {target}, which {foil} breaks by {m['foil']}"
+        return (f"a lighter COLREG breach towards {target}: breaking {w.clause(m['fact_clause'])} by {m['fact']} "
+                f"where {foil} breaks {foil_breaks}")
+    text = f"breaking {w.clause(m['fact_clause'])} towards {target} by {m['fact']}"
+    if m["foil"] is None:
+        return f"{text}, which {foil} keeps"
+    return f"{text} where {foil} breaks only {w.clause(m['foil_clause'])} by {m['foil']}"
 
 
-def cost(t: TermContrast) -> str:
-    """What the fact gives up on term ``t`` (the foil is better there), in the right direction."""
-    m = t.measure
-    if t.name == "collision":  # only listed when the fact's CPA is the smaller one
-        return (f"passing {m['target']} closer: predicted CPA {w.distance(m['fact_m'])} instead of "
-                f"{w.distance(m['foil_m'])}")
-    if t.name == "colregs":
-        return f"breaking {w.clause(m['fact_clause'])} towards {m['target']} by {m['fact']}"
-    if t.name == "transition":
-        return f"{m['fact']} with {m['target']}"
-    if t.name == "speed_deviation":
-        return _slowing(m["ref_mps"] + m["fact_mps"])
-    if t.name == "course_deviation":
-        return (f"a larger course deviation from the route ({w.angle(m['fact_rad'])} instead of "
-                f"{w.angle(m['foil_rad'])})")
-    what, fact, foil = _change(t)
-    return f"a larger change of {what} ({fact} instead of {foil})"
+def _verb(base: str, third: bool) -> str:
+    """'keep' as the proposal's gerund ('keeping') or the foil's third person ('keeps')."""
+    if third:
+        return base + "s"
+    return {"stop": "stopping"}.get(base, (base[:-1] if base.endswith("e") else base) + "ing")
+
+
+def _head(better: bool, fact: float, foil: float, shown: tuple[str, str], what: str, ref: str = "",
+          note: str = "") -> str:
+    """'a smaller/larger {what}, {ref},' when the shown magnitudes say so; else '... that the CAS weighs less (why)'."""
+    of = f", {ref}," if ref else ""
+    if shown[0] != shown[1] and (abs(fact) < abs(foil)) == better:
+        return f"a {'smaller' if better else 'larger'} {what}{of}".rstrip(",")
+    return f"a {what}{of} that the CAS weighs {'less' if better else 'more'}{note}"
+
+
+def _side(value_rad: float) -> str:
+    return "starboard" if value_rad > 0 else "port"
+
+
+def _side_note(fact_rad: float, foil_rad: float) -> str:
+    sides = {_side(v) for v in (fact_rad, foil_rad) if w.angle_deg(v)}
+    return " (it weighs an alteration to port more than one to starboard)" if len(sides) == 2 else ""
+
+
+def _where(head: str, fact: str, foil: str, foil_does: str) -> str:
+    """'{head}: {fact} where {foil} {foil_does}' (a comma before 'where' when the fact's words have one)."""
+    return f"{head}: {fact}{', where' if ',' in fact else ' where'} {foil} {foil_does}"
+
+
+def _steer(offset_rad: float, autopilot_rad: float, third: bool) -> str:
+    """'steering 045°, 45° to starboard of it' (of the autopilot's course), 'following it'."""
+    if w.angle_deg(offset_rad) == 0:
+        return f"{_verb('follow', third)} it"
+    return (f"{_verb('steer', third)} {w.course(autopilot_rad + offset_rad)}, {w.angle(offset_rad)} to "
+            f"{_side(offset_rad)} of it")
+
+
+def _course_deviation(m: dict[str, Any], foil: str, better: bool) -> str:
+    fact_rad, foil_rad, autopilot = m["fact_rad"], m["foil_rad"], m["autopilot_course_rad"]
+    ref = f"the autopilot's course {w.course(autopilot)}"
+    head = _head(better, fact_rad, foil_rad, (w.angle(fact_rad), w.angle(foil_rad)), f"course off {ref}",
+                 note=_side_note(fact_rad, foil_rad))
+    if head.startswith(("a smaller", "a larger")):
+        head = f"a course {'nearer' if better else 'farther from'} {ref}"
+    return _where(head, _steer(fact_rad, autopilot, False), foil, _steer(foil_rad, autopilot, True))
+
+
+def _alter(change_rad: float, in_force_rad: float, autopilot_rad: float, third: bool) -> str:
+    """'altering 30° to port, to 330°' (from the course in force), 'returning to the route, ...', 'keeping it'."""
+    if w.angle_deg(change_rad) == 0:
+        return f"{_verb('keep', third)} it"
+    turn = f"{w.angle(change_rad)} to {_side(change_rad)}, to {w.course(autopilot_rad + in_force_rad + change_rad)}"
+    if w.angle_deg(in_force_rad + change_rad) == 0:
+        return f"{_verb('return', third)} to the route, {turn}"
+    return f"{_verb('alter', third)} {turn}"
+
+
+def _course_change(m: dict[str, Any], foil: str, better: bool, brief: bool = False) -> str:
+    fact_rad, foil_rad, in_force, autopilot = m["fact_rad"], m["foil_rad"], m["in_force_rad"], m["autopilot_course_rad"]
+    small = [v for v in (fact_rad, foil_rad) if 0 < abs(w.angle_deg(v)) < 30]
+    note = " (an alteration under 30° is not readily apparent, Rule 8(b))" if small else _side_note(fact_rad, foil_rad)
+    if m["reference"] == "in_force":
+        what, ref = "change of the course in force", w.course(autopilot + in_force)
+    else:  # the planner at rest counts the change from the autopilot's course, as the deviation
+        what, ref = "change of course", f"from the autopilot's {w.course(autopilot)}"
+    head = _head(better, fact_rad, foil_rad, (w.angle(fact_rad), w.angle(foil_rad)), what, "" if brief else ref, note)
+    if brief:
+        return head
+    return _where(head, _alter(fact_rad, in_force, autopilot, False), foil, _alter(foil_rad, in_force, autopilot, True))
+
+
+def _speed_at(speed_mps: float, own_mps: float, third: bool) -> str:
+    """The speed ordered, from the ship's present speed: 'keeping 15.6 kn', 'slows to 7.8 kn', 'stopping'."""
+    if speed_mps <= 0.0:
+        return _verb("stop", third)
+    if abs(speed_mps - own_mps) < SAME_SPEED_MPS:
+        return f"{_verb('keep', third)} {w.speed(speed_mps)}"
+    return f"{_verb('slow' if speed_mps < own_mps else 'increase', third)} to {w.speed(speed_mps)}"
+
+
+def _speed_deviation(m: dict[str, Any], foil: str, better: bool) -> str:
+    ref, own = m["ref_mps"], m["own_mps"]
+    head = "a speed nearer" if better else "a speed farther below"
+    return _where(f"{head} the route's {w.speed(ref)}", _speed_at(ref + m["fact_mps"], own, False), foil,
+                  _speed_at(ref + m["foil_mps"], own, True))
+
+
+def _speed_by(change_mps: float, in_force_mps: float, third: bool) -> str:
+    """The change from the speed in force: 'slowing by 7.8 kn, to 7.8 kn', 'stops', 'keeping it'."""
+    if w.speed(abs(change_mps)) == w.speed(0.0):
+        return f"{_verb('keep', third)} it"
+    new = in_force_mps + change_mps
+    if new <= 1e-9:
+        return _verb("stop", third)
+    verb = _verb("slow", third) if change_mps < 0 else f"{_verb('increase', third)} speed"
+    return f"{verb} by {w.speed(abs(change_mps))}, to {w.speed(new)}"
+
+
+def _speed_change(m: dict[str, Any], foil: str, better: bool, brief: bool = False) -> str:
+    fact, foil_mps, in_force = m["fact_mps"], m["foil_mps"], m["in_force_mps"]
+    if m["reference"] != "in_force":  # the planner at rest counts the change from the route's speed
+        what, ref = "change of speed", f"from the route's {w.speed(in_force)}"
+    elif in_force <= 0:
+        what, ref = "change from the stop in force", ""
+    else:
+        what, ref = "change of the speed in force", w.speed(in_force)
+    head = _head(better, fact, foil_mps, (w.speed(abs(fact)), w.speed(abs(foil_mps))), what, "" if brief else ref)
+    if brief:
+        return head
+    return _where(head, _speed_by(fact, in_force, False), foil, _speed_by(foil_mps, in_force, True))
+
+
+_PAIRS = {"course_change": "course_deviation", "speed_change": "speed_deviation"}
+"""A change term and the deviation term that measures the same offset when the autopilot's reference is in force."""
+
+
+def _same_offsets(c: Contrast, change: str) -> bool:
+    """The change term's reference in force is the autopilot's, so its changes are the deviation term's offsets."""
+    m = c.term(change).measure
+    return m["in_force_rad"] == 0.0 if change == "course_change" else m["in_force_mps"] == m["ref_mps"]
+
+
+def _phrases(c: Contrast, names: tuple[str, ...], foil_noun: str, better: bool) -> list[str]:
+    """The reasons or costs; a change term said with its deviation term when it measures the same offsets.
+
+    With the autopilot's reference in force the change of an offset is the offset itself, so the change
+    follows the deviation as '..., and so a larger change of the course in force' instead of the same numbers twice.
+    """
+    merged = {change for change, deviation in _PAIRS.items()
+              if change in names and deviation in names and _same_offsets(c, change)}
+    out = {name: _phrase(c.term(name), foil_noun, better) for name in names if name not in merged}
+    for change in merged:
+        brief = (_course_change if change == "course_change" else _speed_change)(
+            c.term(change).measure, foil_noun, better, brief=True)
+        out[_PAIRS[change]] += f", and so {brief}"
+    return list(out.values())
 
 
 def _cpa_cost(t: CpaTradeOff, foil_noun: str) -> str:
@@ -209,12 +333,12 @@ def contrast_text(c: Contrast, foil_noun: str) -> str:
     if c.practically_equal:
         return (f"{lead}The proposal and {foil_noun} are practically equal: every difference is below what a "
                 f"navigator would notice; the CAS prefers the proposal on {w.term(c.explaining_cost)}.")
-    reasons = [reason(c.term(name), foil_noun) for name in c.reasons]
-    costs = [cost(c.term(name)) for name in c.trade_offs]
+    reasons = _phrases(c, c.reasons, foil_noun, better=True)
+    costs = _phrases(c, c.trade_offs, foil_noun, better=False)
     costs += [_cpa_cost(t, foil_noun) for t in c.cpa_trade_offs]
     text = f"{lead}Against it the proposal gives " + "; ".join(reasons)
     if costs:
-        text += "; at the cost of " + ", ".join(costs)
+        text += "; at the cost of " + "; ".join(costs)
     return text + "."
 
 

@@ -58,6 +58,11 @@ WORDS: dict[str, Any] = {
     "foil_roles": {"fact": "Proposed", "nominal": "Nominal", "alternative": "Alternative", "requested": "Requested"},
     "decisions": {"maneuver": "first maneuver", "change": "change of maneuver", "return": "return to the route",
                   "none": "no change within the look-ahead"},
+    "transitions": {
+        "switching sides while overtaking": "switch to the other side of {target}'s track in the overtaking",
+        "port move in a starboard crossing": "move to port with {target} crossing from starboard",
+        "head-on target moving from port to starboard": "head-on {target} drawn from port to starboard",
+    },
     "sides": {"starboard": "starboard", "port": "port"},
     "free_to_act": "set aside while the own ship acts for another vessel",
     "unassessed": {"passed": "passed", "beyond-range": "beyond the planner's {range} range",
@@ -121,6 +126,11 @@ def requirement(kind: str, target: str | None = None) -> str:
     """What a foil request asks of a candidate: 'is a port turn', 'passes astern of TS1'."""
     return str(WORDS["requirements"][kind]).replace("{target}", target or "")
 
+
+
+def transition(label: str, target: str) -> str:
+    """A planner transition (``cost.TRANSITIONS`` label) as the move the own ship makes: 'move to port with TS1 ...'."""
+    return str(WORDS["transitions"][label]).replace("{target}", target)
 
 
 def unassessed_reason(passed: bool, range_m: float, assess_range_m: float, risk_time_s: float) -> str:
