@@ -16,6 +16,7 @@ from webtools import LiveServer, seek_and_wait, wait_until, xai
 from colav_explain.explain.api import ask_run, explain_run
 from colav_explain.present.explanation_json import explanation_dict
 from colav_explain.present.web.palettes import palettes
+from colav_explain.present.words import WORDS
 
 pytestmark = pytest.mark.browser
 
@@ -131,6 +132,8 @@ def test_decision_point_action_table_and_explanations_match_the_engine(open_page
     fact = explanation_dict(expected)["fact"]
     row = text(page, "action-fact")
     assert f"→ {fact['course_deg']:03.0f}°" in row and ("starboard" in row or "port" in row)
+    for role in ("fact", "nominal", "alternative"):  # the row labels are the explanation text's (foil_roles)
+        assert text(page, f"action-{role}").startswith(WORDS["foil_roles"][role])
     for role in ("nominal", "alternative"):
         assert text(page, f"explanation-{role}") == foil_text(expected, role)
     dashes = {role: page.eval_on_selector(f"{tid('trajectory-' + role)} polyline",
@@ -411,7 +414,10 @@ def test_selected_target_marks_and_detail_panel(open_page: Any, live: LiveServer
     assert text(page, "target-detail-id") == target
     assert text(page, "target-detail-cpa") == f"{round(situation['cpa_m'])} m"
     assert text(page, "target-detail-range") == f"{round(situation['range_m'])} m"
-    assert situation["situation"] in text(page, "target-detail-situation")
+    named = WORDS["situations"][situation["situation"]]
+    assert text(page, "target-detail-situation") == (
+        named if situation["assessed"] else f"{WORDS['not_assessed']} ({named} by geometry)")
+    assert text(page, "target-detail-role") == (WORDS["roles"][situation["role"]] or "–")
     expected = explanation_dict(explain_run(run_of(live), dp))
     fact_cpa = next(m for m in expected["fact"]["measures"]["targets"] if m["id"] == target)["cpa_m"]
     assert text(page, "target-detail-cpa-fact").startswith(f"{round(fact_cpa)} m")

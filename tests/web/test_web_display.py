@@ -16,6 +16,8 @@ from typing import Any
 import pytest
 from webtools import LiveServer, wait_until
 
+from colav_explain.present import words
+
 pytestmark = pytest.mark.browser
 
 REPO = Path(__file__).resolve().parents[2]
@@ -85,14 +87,25 @@ def in_view(page: Any, name: str) -> bool:
 # ------------------------------------------------------------------------------------------ pure JS functions
 
 
+SITUATIONS = [  # (situation, role, clause, stand_on_stage, costed_stand_on_stage) as in the run document
+    ("head-on", "give-way", "14", "none", "none"), ("crossing-give-way", "give-way", "15", "none", "none"),
+    ("crossing-stand-on", "stand-on", "17(a)(i)", "17(a)(i)", "none"),
+    ("crossing-stand-on", "stand-on", "17(a)(i)", "17(a)(i)", "17(a)(i)"),
+    ("overtaken", "stand-on", "17(b)", "17(b)", "17(b)"), ("overtaking", "give-way", "13", "none", "none"),
+    ("none", "none", None, "none", "none"),
+]
+
+
 def test_pure_functions_in_the_browser(shared: Any, live: LiveServer) -> None:
     page = shared
     page.goto(live.url + "/")
     wait_until(page, "document.body.dataset.ready === 'true'", 90)
     r = page.evaluate("""async () => {
+        const SITUATIONS = """ + json.dumps(SITUATIONS) + """;
         const f = await import('/static/format.js');
         const run = await import('/static/run.js');
         const map = await import('/static/map.js');
+        const words = await (await fetch('/api/words')).json();
         const plans = [[0, 6, 6, 0, 1], [5, 9, 6, 45, 1], [10, 9, 6, 45, 1], [15, 8, 6, 30, 1],
                        [20, 6, 6, 0, 1], [25, 9, 6, 45, 1]]
           .map(([t, chosen, nominal, off, fac]) => {
@@ -125,10 +138,12 @@ def test_pure_functions_in_the_browser(shared: Any, live: LiveServer) -> None:
           beyond: run.pointAt({ north_m: [0, 10], east_m: [0, 10] }, [0, 5], 9),
           angles: [run.lerpAngle(350, 10, 0.5), run.lerpAngle(10, 350, 0.25), run.lerpAngle(90, 270, 0)],
           overlap,
-          note: f.targetNote({ assessed: false, hazard_only: true, unassessed_reason: 'no risk yet' }, 95, 'm'),
-          far: f.targetNote({ assessed: false, hazard_only: false, unassessed_reason: 'passed' }, 800, 'm'),
-          stage: f.targetNote({ assessed: true, stand_on_stage: '17(a)(i)', costed_stand_on_stage: '17(a)(i)' }, 300),
-          aside: f.targetNote({ assessed: true, stand_on_stage: '17(a)(i)', costed_stand_on_stage: 'none' }, 300),
+          note: f.targetNote({ assessed: false, hazard_only: true, unassessed_reason: 'no risk yet' }, 95, words, 'm'),
+          far: f.targetNote({ assessed: false, hazard_only: false, unassessed_reason: 'passed' }, 800, words, 'm'),
+          assessedNote: f.targetNote({ assessed: true, stand_on_stage: '17(a)(i)' }, 300, words),
+          situations: SITUATIONS.map(([situation, role, clause, stage, costed]) => f.situationWords(
+            { assessed: true, situation, role, clause, stand_on_stage: stage, costed_stand_on_stage: costed }, words)),
+          unassessedWords: f.situationWords({ assessed: false, situation: 'head-on' }, words),
           nice: [map.niceLength(1000, 'm'), map.niceLength(600, 'nm'), map.niceLength(4000, 'nm')],
         };
     }""")
@@ -148,10 +163,15 @@ def test_pure_functions_in_the_browser(shared: Any, live: LiveServer) -> None:
     assert r["point"] == [20, 0] and r["beyond"] == [18, 18]  # straight on past the last sample
     assert r["angles"] == [0, 5, 90]
     assert not r["overlap"]
-    assert r["note"] == "not yet assessed (no risk yet) — passes 95 m on the proposed maneuver"
-    assert r["far"] == "not yet assessed (passed)"  # no hazard: no CPA along the proposed maneuver
-    assert r["stage"] == "stand-on, Rule 17(a)(i): keeps course and speed"
-    assert r["aside"] == "stand-on, Rule 17(a)(i) set aside while the own ship acts for another vessel"
+    unassessed = words.WORDS["not_assessed"]
+    assert r["note"] == f"{unassessed} (no risk yet) — passes 95 m on the proposed maneuver"
+    assert r["far"] == f"{unassessed} (passed)"  # no hazard: no CPA along the proposed maneuver
+    # the page words situations, roles, Rule 17 stages and their set-aside with the server's table, as the text does
+    assert r["situations"] == [words.situation(sit, role, clause, stage == "17(a)(i)" and costed != stage)
+                               for sit, role, clause, stage, costed in SITUATIONS]
+    assert r["situations"][2].endswith(f"Rule 17(a)(i) ({words.WORDS['clauses']['17(a)(i)']}), "
+                                       f"{words.WORDS['free_to_act']}")
+    assert r["assessedNote"] is None and r["unassessedWords"] is None
     assert r["nice"] == [1000, 463, 3704]  # 1 km; 2.5 cables; 2 NM
 
 
@@ -185,7 +205,11 @@ def test_every_cpa_relevant_target_has_marks_and_a_reason(shared: Any, live: Liv
         if s["hazard_only"]:
             assert page.locator(tid(f"hazard-{s['target_id']}")).count() == 1
         if not s["assessed"]:  # the server's reason, worded as in the explanation text
-            assert note.inner_text().startswith(f"not yet assessed ({s['unassessed_reason']})")
+            assert note.inner_text().startswith(f"{words.WORDS['not_assessed']} ({s['unassessed_reason']})")
+        else:  # the situation, role and duty in the explanation text's words (present/words.py)
+            set_aside = s["stand_on_stage"] == "17(a)(i)" and s["costed_stand_on_stage"] != "17(a)(i)"
+            assert page.locator(tid(f"target-words-{s['target_id']}")).inner_text() == words.situation(
+                s["situation"], s["role"], s["clause"], set_aside)
     labels = page.eval_on_selector_all(".cpa-label", "els => els.map(e => { const b = e.getBBox(); "
                                                      "return [b.x, b.y, b.width, b.height]; })")
     for i, a in enumerate(labels):

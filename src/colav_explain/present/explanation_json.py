@@ -98,7 +98,7 @@ def _unavailable(e: Explanation, u: Unavailable) -> dict[str, Any]:
 
 
 def _situation(s: TargetSituation, plan: PlanResult, i: int) -> dict[str, Any]:
-    return {**situation_dict(plan, i), "clause": s.clause, "opening": s.opening}
+    return {**situation_dict(plan, i), "opening": s.opening}
 
 
 def _timing(e: Explanation, t: Timing) -> dict[str, Any]:

@@ -63,7 +63,7 @@ def order(c: Candidate, d: Decision, route: str = "follow the route") -> str:
 
 def _who(p: TargetPass) -> str:
     """'TS1', or 'TS2, not yet assessed at 1 550 m,' for a target the planner does not assess yet."""
-    return p.target_id if p.assessed else f"{p.target_id}, not yet assessed at {w.distance(p.range_m)},"
+    return p.target_id if p.assessed else f"{p.target_id}, {w.WORDS['not_assessed']} at {w.distance(p.range_m)},"
 
 
 def _pass(p: TargetPass, with_time: bool = True) -> str:
@@ -77,13 +77,9 @@ def _pass(p: TargetPass, with_time: bool = True) -> str:
 def _situation_line(s: TargetSituation, params: SbmpcParams) -> str:
     if not s.assessed:
         why = w.unassessed_reason(s.passed, s.range_m, params.d_init_m, params.risk_time_s)
-        head = f"{s.target_id}: not yet assessed ({why})"
+        head = f"{s.target_id}: {w.WORDS['not_assessed']} ({why})"
     else:
-        role = w.WORDS["roles"][s.role] if s.situation != "head-on" else ""  # in a head-on both give way
-        rule = f", {w.clause(s.clause)}" if s.clause else ""
-        if s.free_to_act:
-            rule += f", {w.WORDS['free_to_act']}"
-        head = f"{s.target_id}: {w.WORDS['situations'][s.situation]}{', ' + role if role else ''}{rule}"
+        head = f"{s.target_id}: {w.situation(s.situation, s.role, s.clause, s.free_to_act)}"
     where = f"range {w.distance(s.range_m)}, bearing {w.course(s.bearing_rad)}"
     if s.opening:
         return f"  {head}; {where}, range opening"
@@ -317,7 +313,8 @@ def _cpa_cost(t: CpaTradeOff, foil_noun: str) -> str:
 def feasibility_sentence(c: Contrast, foil_noun: str) -> str:
     """'The nominal would collide with TS1 (CPA 0 m) and pass TS2 at ...' — said first, when it applies."""
     f = c.feasibility
-    parts = [f"collide with {h.target_id} ({'' if h.assessed else f'not yet assessed at {w.distance(h.range_m)}; '}"
+    unassessed = w.WORDS["not_assessed"]
+    parts = [f"collide with {h.target_id} ({'' if h.assessed else f'{unassessed} at {w.distance(h.range_m)}; '}"
              f"CPA {w.distance(h.cpa_m)})" for h in f.collisions]
     parts += [f"pass {_pass(h, with_time=False)}" for h in f.unsafe]
     parts += [f"break {_break(b)}" for b in f.violations]

@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from colav_explain.explain.views import is_passed
+from colav_explain.explain.views import duty_clause, is_passed
 from colav_explain.planner import cost as costs
 from colav_explain.planner import encounter as enc
 from colav_explain.planner.sbmpc import PlanResult
@@ -41,6 +41,7 @@ def situation_dict(plan: PlanResult, i: int) -> dict[str, Any]:
         "assessed": bool(plan.assessed[i]), "hazard_only": bool(plan.hazard_only[i]),
         "stand_on_stage": enc.STAND_ON_STAGES[int(plan.stand_on_stage[i])],
         "costed_stand_on_stage": enc.STAND_ON_STAGES[int(plan.costed_stand_on_stage[i])],
+        "clause": duty_clause(code, int(plan.stand_on_stage[i])),
         "unassessed_reason": None if plan.assessed[i] else words.unassessed_reason(
             is_passed(plan, i), float(e.range_m[i]), plan.params.d_init_m, plan.params.risk_time_s),
         "range_m": round(float(e.range_m[i]), 1), "bearing_deg": round(course_deg_0_360(float(e.bearing_rad[i])), 1),

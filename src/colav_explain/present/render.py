@@ -261,7 +261,7 @@ def _draw_panel(image: Image.Image, x0: int, explanation: Doc, t: float, c: Doc)
     y += 18
     for s in explanation.get("situations", []):
         rule = f", Rule {s['clause']}" if s["clause"] and s["assessed"] else ""
-        what = voc.WORDS["situations"][s["situation"]] if s["assessed"] else "not yet assessed"
+        what = voc.WORDS["situations"][s["situation"]] if s["assessed"] else voc.WORDS["not_assessed"]
         cpa = ("range opening" if s["opening"] else
                f"CPA {voc.distance(s['cpa_m'])} in {voc.seconds(s['tcpa_s'])} if nothing changes")
         line = (f"{s['target_id']}: {what}{rule}; range {voc.distance(s['range_m'])}, bearing "

@@ -65,6 +65,7 @@ WORDS: dict[str, Any] = {
     },
     "sides": {"starboard": "starboard", "port": "port"},
     "free_to_act": "set aside while the own ship acts for another vessel",
+    "not_assessed": "not yet assessed",
     "unassessed": {"passed": "passed", "beyond-range": "beyond the planner's {range} range",
                    "no-risk": "no risk of collision yet: assessed {time} before it comes close"},
 }
@@ -126,6 +127,18 @@ def requirement(kind: str, target: str | None = None) -> str:
     """What a foil request asks of a candidate: 'is a port turn', 'passes astern of TS1'."""
     return str(WORDS["requirements"][kind]).replace("{target}", target or "")
 
+
+
+def situation(name: str, role: str, clause_name: str | None, set_aside: bool) -> str:
+    """An assessed target's situation: 'crossing from port, own ship stands on, Rule 17(a)(i) (...)[, set aside ...]'.
+
+    The page composes the same words from this table (``format.js`` ``situationWords``).
+    """
+    role_words = "" if name == "head-on" else str(WORDS["roles"][role])  # in a head-on both give way
+    rule = f", {clause(clause_name)}" if clause_name else ""
+    if set_aside:
+        rule += f", {WORDS['free_to_act']}"
+    return f"{WORDS['situations'][name]}{', ' + role_words if role_words else ''}{rule}"
 
 
 def transition(label: str, target: str) -> str:

@@ -22,6 +22,7 @@ async function request(method, path, body) {
 
 export const api = {
   config: () => request("GET", "/api/config"),
+  words: () => request("GET", "/api/words"),
   scenarios: () => request("GET", "/api/scenarios"),
   run: (id) => request("GET", `/api/scenarios/${encodeURIComponent(id)}`),
   upload: (filename, text) => request("POST", "/api/runs", { filename, text }),

@@ -6,7 +6,7 @@
 import { api } from "./api.js";
 import { PlaybackClock } from "./clock.js";
 import { Explainer } from "./explain.js";
-import { escapeHtml, maneuverLabel, targetNote } from "./format.js";
+import { escapeHtml, maneuverLabel, situationWords, targetNote } from "./format.js";
 import { MapView } from "./map.js";
 import { ActionPanel, DecisionHead, TargetDetail, TargetTable, candidateOrder } from "./panels.js";
 import { RunModel, dangerousTargets, inForceSince, planIndexAt } from "./run.js";
@@ -22,6 +22,7 @@ const $ = (id) => document.querySelector(`[data-testid=${id}]`);
 
 const store = new Store({
   config: null,
+  words: null,
   run: null,
   runs: new Map(),
   explanations: true,
@@ -358,7 +359,7 @@ function render() {
   const fact = display.lines.find((l) => l.role === "fact");
   const rows = plan.situations.map((s) => {
     const cas = fact.measures.targets.find((m) => m.id === s.target_id)?.cpa_m ?? null;
-    return { ...s, cas_cpa_m: cas, note: targetNote(s, cas, unit) };
+    return { ...s, cas_cpa_m: cas, words: situationWords(s, state.words), note: targetNote(s, cas, state.words, unit) };
   });
   targets.render({ stamp, rows, targets: run.targets, acked: state.acked, selected: state.selected, hidden: state.hidden, dangerous, unit });
   map.draw({
@@ -475,7 +476,7 @@ function acknowledge(id) {
 }
 
 async function main() {
-  state.config = await api.config();
+  [state.config, state.words] = await Promise.all([api.config(), api.words()]);
   const savedPalette = loadPrefs();
   clock = new PlaybackClock(() => render());
   explainer = new Explainer((body) => api.explain(body), () => {
@@ -488,7 +489,7 @@ async function main() {
   });
   const labels = bindControls();
   head = new DecisionHead($("decision-head"), { onDecision: decide, onAck: acknowledge });
-  actions = new ActionPanel($("action-panel"), { labels });
+  actions = new ActionPanel($("action-panel"), { labels, roles: state.words.foil_roles });
   targets = new TargetTable($("target-panel"), {
     onSelect: selectTarget,
     onToggle: toggleTarget,
@@ -500,7 +501,7 @@ async function main() {
     },
   });
   targets.setLimits(state.limits);
-  detail = new TargetDetail($("target-detail"), { onClose: () => selectTarget(null) });
+  detail = new TargetDetail($("target-detail"), { words: state.words, onClose: () => selectTarget(null) });
   transport = new Transport($("transport"), clock, {
     run: () => state.run,
     actions: {

@@ -91,25 +91,32 @@ export function escapeHtml(text) {
   return String(text).replace(/[&<>"']/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;", "'": "&#39;" })[c]);
 }
 
-const STAGE_WORDS = {
-  "17(a)(i)": "stand-on, Rule 17(a)(i): keeps course and speed",
-  "17(a)(ii)": "stand-on, Rule 17(a)(ii): may act alone",
-  "17(b)": "stand-on, Rule 17(b): must act to avoid collision",
-};
+/** Rule 17(a)(i) holds towards the target, but the CAS costed it set aside (it acts for another vessel). */
+function setAside(situation) {
+  return situation.stand_on_stage === "17(a)(i)" && situation.costed_stand_on_stage !== "17(a)(i)";
+}
 
 /**
- * Why a target is shown as it is (null when assessed with nothing to add): a target the CAS has not
- * assessed yet, with the server's reason (`unassessed_reason`, worded as in the explanation text) and,
- * when some candidate passes it inside its safety distance, the CPA along the proposed maneuver
- * (`factCpaM`).
+ * A target's situation in the words of the explanation text, from the server's wording table
+ * (`words`, GET /api/words): "crossing from port, own ship stands on, Rule 17(a)(i) (the stand-on vessel
+ * keeps her course and speed)", with the Rule 17(a)(i) set-aside said; null for a target not assessed.
  */
-export function targetNote(situation, factCpaM, unit = "nm") {
-  if (situation.assessed) {
-    const setAside = situation.stand_on_stage === "17(a)(i)" && situation.costed_stand_on_stage !== "17(a)(i)";
-    if (setAside) return "stand-on, Rule 17(a)(i) set aside while the own ship acts for another vessel";
-    return STAGE_WORDS[situation.stand_on_stage] ?? null;
-  }
-  const note = `not yet assessed (${situation.unassessed_reason})`;
+export function situationWords(situation, words) {
+  if (!situation.assessed) return null;
+  const role = situation.situation === "head-on" ? "" : words.roles[situation.role]; // in a head-on both give way
+  let rule = situation.clause ? `, Rule ${situation.clause} (${words.clauses[situation.clause]})` : "";
+  if (setAside(situation)) rule += `, ${words.free_to_act}`;
+  return `${words.situations[situation.situation]}${role ? `, ${role}` : ""}${rule}`;
+}
+
+/**
+ * Why a target not assessed is shown as it is (null when assessed): the server's reason
+ * (`unassessed_reason`, worded as in the explanation text) and, when some candidate passes it inside its
+ * safety distance, the CPA along the proposed maneuver (`factCpaM`).
+ */
+export function targetNote(situation, factCpaM, words, unit = "nm") {
+  if (situation.assessed) return null;
+  const note = `${words.not_assessed} (${situation.unassessed_reason})`;
   if (!situation.hazard_only || factCpaM == null) return note;
   return `${note} — passes ${distance(factCpaM, unit)} on the proposed maneuver`;
 }

@@ -4,15 +4,15 @@
 import { bearing, countdown, distance, duration, escapeHtml, maneuverLabel, rateOfTurn, speed } from "./format.js";
 import { targetClass } from "./map.js";
 
-const ROLE_LABELS = { fact: "Proposed", nominal: "Nominal", requested: "Requested" };
-
 function swatch(role) {
   return `<svg class="swatch line-${role}" width="34" height="10" aria-hidden="true"><line x1="2" y1="5" x2="32" y2="5"/><circle cx="9" cy="5" r="2"/><circle cx="25" cy="5" r="2"/></svg>`;
 }
 
-function roleLabel(entry, labels) {
-  if (entry.role !== "alternative") return escapeHtml(ROLE_LABELS[entry.role] || entry.role);
-  return `Alternative<span class="characteristic">${escapeHtml(labels[entry.characteristic] || entry.characteristic)}</span>`;
+/** "Proposed", "Nominal", "Alternative (port turn)": the explanation text's labels (`words.foil_roles`). */
+function roleLabel(entry, labels, roles) {
+  const label = escapeHtml(roles[entry.role] || entry.role);
+  if (entry.role !== "alternative") return label;
+  return `${label}<span class="characteristic">${escapeHtml(labels[entry.characteristic] || entry.characteristic)}</span>`;
 }
 
 /** Course (°) and speed (m/s) of a plan's candidate: the autopilot references plus its offsets. */
@@ -91,9 +91,10 @@ export class DecisionHead {
 
 /** The action table: the decision point's maneuvers worded from the heading, each foil's box under its row. */
 export class ActionPanel {
-  constructor(root, { labels }) {
+  constructor(root, { labels, roles }) {
     this.root = root;
     this.labels = labels;
+    this.roles = roles;
     this.body = root.querySelector("[data-testid=action-body]");
     this._stamp = null;
   }
@@ -117,7 +118,7 @@ export class ActionPanel {
     const cells = available
       ? `<td data-testid="maneuver-${role}">${escapeHtml(words)}</td><td class="num">${bearing(entry.course_deg)}</td><td class="num">${speed(entry.speed_mps)}</td>`
       : `<td colspan="3" class="muted">no candidate has this characteristic</td>`;
-    const head = `<tr class="action-row row-${role}" data-testid="action-${role}"><th scope="row">${swatch(role)} ${roleLabel(entry, this.labels)}</th>${cells}</tr>`;
+    const head = `<tr class="action-row row-${role}" data-testid="action-${role}"><th scope="row">${swatch(role)} ${roleLabel(entry, this.labels, this.roles)}</th>${cells}</tr>`;
     if (!entry.text) return head;
     return `${head}<tr class="explanation-row"><td colspan="4"><div class="explanation tint-${role}" data-testid="explanation-${role}">${escapeHtml(entry.text)}</div></td></tr>`;
   }
@@ -217,15 +218,15 @@ export class TargetTable {
       const isDanger = dangerous.has(s.target_id);
       const flag = isDanger ? `<span class="danger-flag" title="dangerous: CPA and TCPA below the limits" data-testid="danger-${id}">⚠</span>${acked.has(s.target_id) ? "" : `<button type="button" class="ack" data-ack="${id}" data-testid="ack-${id}" title="Acknowledge the alarm">ACK</button>`}` : "";
       const hazard = s.hazard_only ? `<span class="hazard-flag" title="a hazard the CAS has not assessed yet" data-testid="hazard-${id}">◆</span>` : "";
-      const situation = s.assessed ? `${s.situation}${s.rule ? ` · R${s.rule} ${s.role}` : ""}` : "not assessed";
       const isSelected = selected === s.target_id;
-      const note = s.note ? ` · <span class="row-note" data-testid="target-note-${id}">${escapeHtml(s.note)}</span>` : "";
+      const note = s.note ? `<span class="row-note" data-testid="target-note-${id}">${escapeHtml(s.note)}</span>` : "";
+      const situation = s.words ? `<span data-testid="target-words-${id}">${escapeHtml(s.words)}</span>` : "";
       const cls = [isDanger && "danger", isSelected && "selected", !s.assessed && !s.hazard_only && "irrelevant", s.hazard_only && "unassessed-hazard", !shown && "layers-hidden"].filter(Boolean).join(" ");
       return `<tr data-target="${id}" data-testid="target-row-${id}" tabindex="0" aria-selected="${isSelected}" class="${cls}">
         <td class="toggle-cell">${toggle}</td><td class="id-cell"><span class="chip ${targetClass(index)}"></span>${id}${hazard}${flag}</td><td>${distance(s.range_m, unit)}</td><td>${bearing(s.bearing_deg)}</td>
         <td>${bearing(s.course_deg)}</td><td>${speed(s.speed_mps)}</td><td data-testid="target-cpa-${id}">${distance(s.cpa_m, unit)}</td><td>${s.tcpa_s < 0 ? "past" : duration(s.tcpa_s)}</td>
         <td data-testid="target-cas-cpa-${id}">${distance(s.cas_cpa_m, unit)}</td></tr>
-        <tr class="situation-row ${cls}" data-situation-of="${id}"><td></td><td colspan="${COLUMNS.length}" class="situation-cell" data-testid="target-situation-${id}">${escapeHtml(situation)}${note}</td></tr>`;
+        <tr class="situation-row ${cls}" data-situation-of="${id}"><td></td><td colspan="${COLUMNS.length}" class="situation-cell" data-testid="target-situation-${id}">${situation}${note}</td></tr>`;
     }).join("");
     this.table.innerHTML = `<thead><tr>${head}</tr></thead><tbody>${body || `<tr><td colspan="${COLUMNS.length + 1}" class="muted">no targets</td></tr>`}</tbody>`;
     if (focused) this.table.querySelector(`[data-testid="${CSS.escape(focused)}"]`)?.focus();
@@ -243,8 +244,9 @@ function dataRow(label, value, testid) {
  * force and its CPA with each displayed trajectory (fact, nominal, alternative, requested).
  */
 export class TargetDetail {
-  constructor(root, { onClose }) {
+  constructor(root, { words, onClose }) {
     this.root = root;
+    this.words = words;
     this.root.addEventListener("click", (ev) => {
       if (ev.target.closest("[data-testid=target-detail-close]")) onClose();
     });
@@ -267,6 +269,7 @@ export class TargetDetail {
     this._key = key;
     const id = escapeHtml(situation.target_id);
     const s = situation;
+    const words = this.words;
     const rule = s.rule ? `Rule ${s.rule}` : "–";
     const measures = lines.filter(([, , m]) => m).map(([role, characteristic, m]) => {
       const label = `CPA ${LINE_LABELS[role] || role}${role === "alternative" && characteristic ? ` (${characteristic})` : ""}`;
@@ -284,9 +287,9 @@ export class TargetDetail {
         ${dataRow("SOG", speed(s.speed_mps), "target-detail-sog")}
         ${dataRow("CPA", distance(s.cpa_m, unit), "target-detail-cpa")}
         ${dataRow("TCPA", s.tcpa_s < 0 ? "past" : duration(s.tcpa_s), "target-detail-tcpa")}
-        ${dataRow("Situation", s.assessed ? s.situation : `not assessed (${s.situation} by geometry)`, "target-detail-situation")}
+        ${dataRow("Situation", s.assessed ? words.situations[s.situation] : `${words.not_assessed} (${words.situations[s.situation]} by geometry)`, "target-detail-situation")}
         ${dataRow("Rule", rule, "target-detail-rule")}
-        ${dataRow("Own role", s.role || "none", "target-detail-role")}
+        ${dataRow("Own role", words.roles[s.role] || "–", "target-detail-role")}
       </dl>
       ${measures ? `<p class="muted detail-note">Along the trajectories of the plan at t = ${escapeHtml(display.time)} s:</p><dl class="detail-grid wide">${measures}</dl>` : ""}`;
     this.root.hidden = false;
