@@ -131,8 +131,13 @@ def test_text_states_the_measure_the_json_states(targets, params):
             assert m["target"] in foil["text"]
         elif name == "colregs":
             assert f"Rule {m['foil_clause']}" in foil["text"]
-        elif name == "course_deviation":
-            assert voc.angle(math.radians(m["fact_deg"])) in foil["text"]
-            assert voc.angle(math.radians(m["foil_deg"])) in foil["text"]
+        elif name == "course_deviation":  # each offset from the autopilot's course, a zero one as following it
+            assert f"the autopilot's course {voc.course(math.radians(m['autopilot_course_deg']))}:" in foil["text"]
+            for who, value in (("fact", m["fact_deg"]), ("foil", m["foil_deg"])):
+                offset = math.radians(value)
+                side = "starboard" if offset > 0 else "port"
+                said = (f"{voc.angle(offset)} to {side} of it" if voc.angle_deg(offset)
+                        else ("following it" if who == "fact" else "follows it"))
+                assert said in foil["text"], (who, value)
         elif name == "speed_deviation":
             assert voc.speed(m["ref_mps"] + m["fact_mps"]) in foil["text"]

@@ -117,3 +117,7 @@ def test_the_collision_phrases_give_both_predicted_passes():
         "a lower collision risk with TS1 (predicted CPA 270 m in 5 min 21 s instead of 30 m)")
     assert cost(TermContrast("collision", 2.0, 1.0, True, _swapped(m)), FOIL) == (
         "passing TS1 closer: predicted CPA 30 m instead of 270 m in 5 min 21 s")
+    later = {"kind": "cpa", "target": "TS2", "fact_m": 260.0, "foil_m": 295.0, "fact_tcpa_s": 86.0, "foil_tcpa_s": 58.0}
+    assert reason(TermContrast("collision", 1.0, 2.0, True, later), FOIL) == (
+        "a lower collision risk with TS2 (predicted CPA 260 m in 86 s instead of 295 m in 58 s, a closer pass that "
+        "the CAS weighs less for being later)")

@@ -147,7 +147,11 @@ def _collision(m: dict[str, Any], better: bool) -> str:
     fact = f"{w.distance(m['fact_m'])}{_in(m['fact_tcpa_s'])}"
     foil = f"{w.distance(m['foil_m'])}{_in(m['foil_tcpa_s'])}"
     if better:
-        return f"a lower collision risk with {m['target']} (predicted CPA {fact} instead of {foil})"
+        closer = ""  # the hazard weighs time and relative speed along the prediction too, not the CPA alone
+        if m["fact_m"] < m["foil_m"] and w.distance(m["fact_m"]) != w.distance(m["foil_m"]):
+            later = m["fact_tcpa_s"] > m["foil_tcpa_s"]
+            closer = f", a closer pass that the CAS weighs less{' for being later' if later else ''}"
+        return f"a lower collision risk with {m['target']} (predicted CPA {fact} instead of {foil}{closer})"
     return f"passing {m['target']} closer: predicted CPA {fact} instead of {foil}"  # listed only when it is closer
 
 
