@@ -39,7 +39,6 @@ LINES = {  # role: (palette token, width, dash pattern in px or None, dot radius
     "nominal": ("nominal", 2, (2, 6), 1.8),
     "requested": ("requested", 3, (14, 4, 3, 4), 2.2),
 }
-ROLE_NAMES = {"fact": "Proposed", "nominal": "Nominal", "requested": "Requested"}
 
 
 def _font(size: int, bold: bool = False) -> ImageFont.FreeTypeFont | ImageFont.ImageFont:
@@ -221,9 +220,10 @@ def _wrap(draw: ImageDraw.ImageDraw, text: str, font: Any, width: float) -> list
 
 
 def _role_label(entry: Doc) -> str:
+    label = str(voc.WORDS["foil_roles"].get(entry["role"], entry["role"]))
     if entry["role"] == "alternative":
-        return f"Alternative ({voc.WORDS['characteristics'].get(entry['characteristic'], entry['characteristic'])})"
-    return str(ROLE_NAMES.get(entry["role"], entry["role"]))
+        return f"{label} ({voc.WORDS['characteristics'].get(entry['characteristic'], entry['characteristic'])})"
+    return label
 
 
 def _draw_panel(image: Image.Image, x0: int, explanation: Doc, t: float, c: Doc) -> None:
