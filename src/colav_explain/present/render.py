@@ -39,7 +39,6 @@ LINES = {  # role: (palette token, width, dash pattern in px or None, dot radius
     "nominal": ("nominal", 2, (2, 6), 1.8),
     "requested": ("requested", 3, (14, 4, 3, 4), 2.2),
 }
-ROLE_NAMES = {"fact": "Proposed", "nominal": "Nominal", "requested": "Requested"}
 
 
 def _font(size: int, bold: bool = False) -> ImageFont.FreeTypeFont | ImageFont.ImageFont:
@@ -221,9 +220,10 @@ def _wrap(draw: ImageDraw.ImageDraw, text: str, font: Any, width: float) -> list
 
 
 def _role_label(entry: Doc) -> str:
+    label = str(voc.WORDS["foil_roles"].get(entry["role"], entry["role"]))
     if entry["role"] == "alternative":
-        return f"Alternative ({voc.WORDS['characteristics'].get(entry['characteristic'], entry['characteristic'])})"
-    return str(ROLE_NAMES.get(entry["role"], entry["role"]))
+        return f"{label} ({voc.WORDS['characteristics'].get(entry['characteristic'], entry['characteristic'])})"
+    return label
 
 
 def _draw_panel(image: Image.Image, x0: int, explanation: Doc, t: float, c: Doc) -> None:
@@ -261,7 +261,7 @@ def _draw_panel(image: Image.Image, x0: int, explanation: Doc, t: float, c: Doc)
     y += 18
     for s in explanation.get("situations", []):
         rule = f", Rule {s['clause']}" if s["clause"] and s["assessed"] else ""
-        what = voc.WORDS["situations"][s["situation"]] if s["assessed"] else "not yet assessed"
+        what = voc.WORDS["situations"][s["situation"]] if s["assessed"] else voc.WORDS["not_assessed"]
         cpa = ("range opening" if s["opening"] else
                f"CPA {voc.distance(s['cpa_m'])} in {voc.seconds(s['tcpa_s'])} if nothing changes")
         line = (f"{s['target_id']}: {what}{rule}; range {voc.distance(s['range_m'])}, bearing "
