@@ -9,11 +9,15 @@ from colav_explain.units import deg
 
 
 def offset_words(course_offset_rad: float, speed_factor: float) -> str:
-    """A behaviour the way a navigator says it: 'starboard 30°, full speed'."""
+    """A behaviour by its offsets from the autopilot: '30° to starboard of the autopilot's course, route speed'.
+
+    A zero course offset is following the route (LOS), not holding a course.
+    """
     angle = round(deg(course_offset_rad))
-    turn = "hold course" if angle == 0 else f"{'starboard' if angle > 0 else 'port'} {abs(angle)}°"
-    speed = ("full speed" if speed_factor == 1.0 else "stop" if speed_factor == 0.0
-             else f"speed × {speed_factor:g}")
+    turn = ("follow the route" if angle == 0
+            else f"{abs(angle)}° to {'starboard' if angle > 0 else 'port'} of the autopilot's course")
+    speed = ("route speed" if speed_factor == 1.0 else "stop" if speed_factor == 0.0
+             else f"{speed_factor:g} × route speed")
     return f"{turn}, {speed}"
 
 
