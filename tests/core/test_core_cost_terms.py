@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from colav_explain.planner import cost as costs
 from colav_explain.planner.params import SbmpcParams
@@ -32,6 +34,16 @@ def stand_on(observation_of):
     return observation_of((0.0, 0.0, 0.0, 8.0), [("TS1", 700.0, -700.0, 90.0, 8.0)])
 
 
+def manoeuvre_terms(offsets, factors, params=PARAMS, last_offset=0.0, last_factor=1.0):
+    """The seven terms of these candidates with no target about (``cost.cost_terms`` over empty measures)."""
+    offsets, factors = np.asarray(offsets, dtype=float), np.asarray(factors, dtype=float)
+    empty = np.zeros((len(offsets), 0))
+    dtypes = (float, float, np.int64, bool, np.int64, np.int64, float, float, float, float, float)
+    m = costs.Measures(*(empty.astype(t) for t in dtypes))
+    terms, _ = costs.cost_terms(m, np.zeros(0, dtype=np.int64), offsets, factors, params, last_offset, last_factor)
+    return terms
+
+
 def passing_side(p, k, i):
     """+1 if target i is on own starboard side at candidate k's closest approach (from the predicted tracks)."""
     pr = p.prediction
@@ -55,7 +67,7 @@ def min_distance_after_start(p, k, i):
 
 def test_speed_deviation_decreasing_in_p_and_zero_at_nominal():
     p = np.array([0.0, 0.25, 0.5, 0.75, 1.0])
-    f = costs.speed_deviation_cost(p, PARAMS)
+    f = manoeuvre_terms(np.zeros_like(p), p)["speed_deviation"]
     assert np.all(np.diff(f) < 0)
     assert f[-1] == 0.0
     np.testing.assert_allclose(f, PARAMS.k_p * (1.0 - p))  # K_P (1 - P), reference §2.1
@@ -63,8 +75,8 @@ def test_speed_deviation_decreasing_in_p_and_zero_at_nominal():
 
 def test_course_deviation_increasing_in_magnitude_and_port_costs_more():
     mag = np.radians([0.0, 15.0, 30.0, 45.0, 60.0, 90.0])
-    stbd = costs.course_deviation_cost(mag, PARAMS)
-    port = costs.course_deviation_cost(-mag, PARAMS)
+    stbd = manoeuvre_terms(mag, np.ones_like(mag))["course_deviation"]
+    port = manoeuvre_terms(-mag, np.ones_like(mag))["course_deviation"]
     assert stbd[0] == 0.0 and port[0] == 0.0
     assert np.all(np.diff(stbd) > 0) and np.all(np.diff(port) > 0)
     assert np.all(port[1:] > stbd[1:])
@@ -75,7 +87,7 @@ def test_course_deviation_increasing_in_magnitude_and_port_costs_more():
 @pytest.mark.parametrize("last", [1.0, 0.5, 0.0])
 def test_speed_change_zero_at_last_and_growing_away(last):
     p = np.linspace(0.0, 1.0, 21)
-    f = costs.speed_change_cost(p, last, PARAMS)
+    f = manoeuvre_terms(np.zeros_like(p), p, last_factor=last)["speed_change"]
     i_last = int(np.argmin(np.abs(p - last)))
     assert f[i_last] == 0.0
     assert np.all(np.diff(f[: i_last + 1]) < 0) and np.all(np.diff(f[i_last:]) > 0)
@@ -86,7 +98,7 @@ def test_speed_change_zero_at_last_and_growing_away(last):
 def test_course_change_zero_at_last_and_growing_away(last_deg):
     offsets = np.radians(np.arange(-90.0, 91.0, 15.0))
     last = math.radians(last_deg)
-    f = costs.course_change_cost(offsets, last, PARAMS)
+    f = manoeuvre_terms(offsets, np.ones_like(offsets), last_offset=last)["course_change"]
     # Rule 8(b): a change under min_alteration_rad (30°) also pays switch_cost; the quadratic part grows away
     change = offsets - last
     small = PARAMS.switch_cost * ((change != 0.0) & (np.abs(change) < PARAMS.min_alteration_rad - 1e-12))
@@ -96,8 +108,8 @@ def test_course_change_zero_at_last_and_growing_away(last_deg):
     assert np.all(np.diff(quadratic[: i_last + 1]) < 0) and np.all(np.diff(quadratic[i_last:]) > 0)
     # a change to port costs more than the same change to starboard (K_Δχ port 1.2 > starboard 0.9)
     d = math.radians(15.0)
-    to_stbd = costs.course_change_cost(np.array([last + d]), last, PARAMS)[0]
-    to_port = costs.course_change_cost(np.array([last - d]), last, PARAMS)[0]
+    to_stbd = manoeuvre_terms([last + d], [1.0], last_offset=last)["course_change"][0]
+    to_port = manoeuvre_terms([last - d], [1.0], last_offset=last)["course_change"][0]
     assert to_port > to_stbd > 0.0
     assert to_stbd == pytest.approx(PARAMS.k_dchi_starboard * d * d + PARAMS.switch_cost)
     assert to_port == pytest.approx(PARAMS.k_dchi_port * d * d + PARAMS.switch_cost)
@@ -209,9 +221,9 @@ def _check_plan_sums(p):
     key = min(ties, key=lambda k: (abs(p.course_offsets_rad[k]), -p.speed_factors[k], -p.course_offsets_rad[k]))
     assert p.chosen_index == key
     assert float(p.course_offsets_rad[p.nominal_index]) == 0.0 and float(p.speed_factors[p.nominal_index]) == 1.0
-    np.testing.assert_array_equal(p.costs["speed_deviation"], costs.speed_deviation_cost(p.speed_factors, p.params))
-    np.testing.assert_array_equal(p.costs["course_deviation"],
-                                  costs.course_deviation_cost(p.course_offsets_rad, p.params))
+    alone = manoeuvre_terms(p.course_offsets_rad, p.speed_factors, p.params)
+    np.testing.assert_array_equal(p.costs["speed_deviation"], alone["speed_deviation"])
+    np.testing.assert_array_equal(p.costs["course_deviation"], alone["course_deviation"])
     # the COLREG term is a sum over targets of κ or kappa_against
     n = p.observation.targets.count
     sums = {a * p.params.kappa + b * p.params.kappa_against for a in range(n + 1) for b in range(n + 1 - a)}
@@ -263,3 +275,11 @@ def test_holding_on_into_a_collision_is_a_colregs_violation(observation_of, targ
     contact_m = 0.5 * (p.observation.own.model.length_m + float(p.observation.targets.length_m[0]))
     assert float(p.measures.cpa_m[k, 0]) < contact_m     # a collision course (sampled every 0.5 s)
     assert p.costs["colregs"][k] == PARAMS.kappa
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.sampled_from([0.0, 0.1, 0.7, 3.0, 9.0, 1e16, 1e-3]), max_size=400))
+def test_target_sums_keep_numpy_bits(values):
+    # the COLREG term sums the targets' weights in numpy's pairwise order: the bits of np.sum, whatever the count
+    a = np.array(values, dtype=float)
+    assert costs._pairwise_sum(a) == a.sum()

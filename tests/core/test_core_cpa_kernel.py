@@ -9,7 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from colav_explain.geometry import cpa_tcpa
-from colav_explain.planner.cpa import cpa_and_hazard
+from colav_explain.planner.cpa import ASPECT_RAD, CPA_M, HAZARD, HAZARD_TIME_S, TCPA_S, cpa_and_hazard
 
 coord = st.floats(-1500.0, 1500.0, allow_nan=False, allow_infinity=False)
 vel = st.floats(-10.0, 10.0, allow_nan=False, allow_infinity=False)
@@ -46,8 +46,9 @@ def test_kernel_matches_brute_force_and_closed_form(own, targets, data):
     tvn, tve = np.array([t[2] for t in targets]), np.array([t[3] for t in targets])
     t_course = np.array([data.draw(st.floats(-math.pi, math.pi)) for _ in targets])
     own_course = 0.3  # the heading used when the own ship is (nearly) stopped
-    cpa, tcpa, side, ahead, aspect, hazard, hazard_t, _, _ = cpa_and_hazard(
-        on, oe, ovn, ove, TIME, tn, te, tvn, tve, t_course, own_course, safe, counted, K_COLL, P, Q)
+    values, side, ahead = cpa_and_hazard(on, oe, ovn, ove, TIME, tn, te, tvn, tve, t_course, own_course, safe,
+                                         counted, K_COLL, P, Q)
+    cpa, tcpa, aspect, hazard, hazard_t = (values[row] for row in (CPA_M, TCPA_S, ASPECT_RAD, HAZARD, HAZARD_TIME_S))
     for k, o in enumerate(own):
         for i, t in enumerate(targets):
             d = [math.hypot(tn[i, j] - on[k, j], te[i, j] - oe[k, j]) for j in range(len(TIME))]
@@ -93,8 +94,8 @@ def test_hazard_hand_example():
     # where d is clamped to 1 m: C R = 12.5 * 200^4 / sqrt(20)
     zeros = np.zeros((1, len(TIME)))
     tn, te = np.array([100.0 - 5.0 * TIME]), np.zeros((1, len(TIME)))
-    out = cpa_and_hazard(zeros, zeros, zeros, zeros, TIME, tn, te, np.array([-5.0]), np.array([0.0]),
-                         np.array([math.pi]), 0.0, np.array([200.0]), np.array([True]), K_COLL, P, Q)
-    cpa, tcpa, hazard, hazard_t = out[0][0, 0], out[1][0, 0], out[5][0, 0], out[6][0, 0]
+    values, _, _ = cpa_and_hazard(zeros, zeros, zeros, zeros, TIME, tn, te, np.array([-5.0]), np.array([0.0]),
+                                  np.array([math.pi]), 0.0, np.array([200.0]), np.array([True]), K_COLL, P, Q)
+    cpa, tcpa, hazard, hazard_t = (values[row][0, 0] for row in (CPA_M, TCPA_S, HAZARD, HAZARD_TIME_S))
     assert (cpa, tcpa, hazard_t) == (0.0, 20.0, 20.0)
     assert math.isclose(hazard, 12.5 * 200.0**4 / math.sqrt(20.0), rel_tol=1e-12)

@@ -32,7 +32,8 @@ from numba import njit
 from numpy.typing import NDArray
 
 from colav_explain.planner import encounter as enc
-from colav_explain.planner.cpa import cpa_and_hazard
+from colav_explain.planner.cpa import ASPECT_RAD, CPA_M, HAZARD, HAZARD_TIME_S, TAIL_HAZARD, TAIL_TIME_S, TCPA_S, \
+    cpa_and_hazard
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.prediction import OwnPrediction
 
@@ -81,7 +82,8 @@ class Measures:
     """(k, i) own ship's bearing from the target's course at the CPA (the side of its track; transitions)."""
 
 
-def _readonly(*arrays: NDArray) -> tuple[NDArray, ...]:
+def frozen(*arrays: NDArray) -> tuple[NDArray, ...]:
+    """The arrays, made read-only in place (fresh kernel outputs: freeze each block once, then take views)."""
     for a in arrays:
         a.setflags(write=False)
     return arrays
@@ -91,11 +93,11 @@ def _readonly(*arrays: NDArray) -> tuple[NDArray, ...]:
 def _rules(cpa: Array, side: NDArray[np.int64], crosses_ahead: NDArray[np.bool_], aspect_cpa: Array,
            situation: NDArray[np.int64], relative_bearing_rad: Array, aspect_rad: Array, assessed: NDArray[np.bool_],
            stand_on_stage: NDArray[np.int64], contact_m: Array, course_offsets_rad: Array,
-           maneuvering: NDArray[np.bool_], band: float) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
-    """Violation and transition codes (k, i), rule by rule; within each, a later rule overrides an earlier one."""
+           maneuvering: NDArray[np.bool_], band: float) -> NDArray[np.int64]:
+    """The (2, k, i) violation and transition codes, rule by rule; within each, a later rule overrides an earlier one."""
     n_cand, n_targets = cpa.shape
-    violation = np.full((n_cand, n_targets), NO_VIOLATION, dtype=np.int64)
-    transition = np.full((n_cand, n_targets), NO_TRANSITION, dtype=np.int64)
+    codes = np.empty((2, n_cand, n_targets), dtype=np.int64)
+    violation, transition = codes[0], codes[1]
     for i in range(n_targets):
         sit, close = situation[i], assessed[i]
         head_on, give_way = sit == enc.HEAD_ON, sit == enc.CROSSING_GIVE_WAY
@@ -148,18 +150,30 @@ def _rules(cpa: Array, side: NDArray[np.int64], crosses_ahead: NDArray[np.bool_]
             if keep and not maneuvering[k]:
                 t = NO_TRANSITION
             transition[k, i] = t
-    return violation, transition
+    return codes
 
 
-def _judge(cpa: Array, side: NDArray[np.int64], crosses_ahead: NDArray[np.bool_], aspect_cpa: Array,
-           encounter: enc.Encounter, contact_m: Array, course_offsets_rad: Array, params: SbmpcParams,
-           assessed: NDArray[np.bool_], stand_on_stage: NDArray[np.int64],
-           maneuvering: NDArray[np.bool_]) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
-    """(k, i) violation and transition codes of the passing geometry at CPA (compiled ``_rules``)."""
-    return _rules(cpa, side, crosses_ahead, aspect_cpa, encounter.situation, encounter.relative_bearing_rad,
-                  encounter.aspect_rad, assessed, stand_on_stage, np.ascontiguousarray(contact_m, dtype=np.float64),
-                  np.ascontiguousarray(course_offsets_rad, dtype=np.float64), maneuvering,
-                  float(params.side_deadband_rad))
+def _f64(a: Array) -> Array:
+    return np.ascontiguousarray(a, dtype=np.float64)
+
+
+@njit(cache=True)
+def _measure_kernel(own_north_m: Array, own_east_m: Array, own_vn_mps: Array, own_ve_mps: Array, time_s: Array,
+                    targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
+                    targets_course_rad: Array, own_course_rad: float, safe_distance_m: Array,
+                    counted: NDArray[np.bool_], k_coll: float, p_exponent: float, q_exponent: float,
+                    speed_floor_mps: float, tail_s: float, situation: NDArray[np.int64], relative_bearing_rad: Array,
+                    aspect_rad: Array, assessed: NDArray[np.bool_], stand_on_stage: NDArray[np.int64],
+                    contact_m: Array, course_offsets_rad: Array, maneuvering: NDArray[np.bool_],
+                    band: float) -> tuple[Array, NDArray[np.int64], NDArray[np.bool_], NDArray[np.int64]]:
+    """``cpa_and_hazard`` then ``_rules`` in one call: the values block, side, ahead and the codes block."""
+    values, side, ahead = cpa_and_hazard(own_north_m, own_east_m, own_vn_mps, own_ve_mps, time_s, targets_north_m,
+                                         targets_east_m, targets_vn_mps, targets_ve_mps, targets_course_rad,
+                                         own_course_rad, safe_distance_m, counted, k_coll, p_exponent, q_exponent,
+                                         speed_floor_mps, tail_s)
+    codes = _rules(values[CPA_M], side, ahead, values[ASPECT_RAD], situation, relative_bearing_rad, aspect_rad,
+                   assessed, stand_on_stage, contact_m, course_offsets_rad, maneuvering, band)
+    return values, side, ahead, codes
 
 
 def measure(pred: OwnPrediction, targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array,
@@ -176,16 +190,18 @@ def measure(pred: OwnPrediction, targets_north_m: Array, targets_east_m: Array, 
     per target and ``maneuvering`` (k,) marks the candidates that leave the autopilot's references.
     ``speed_ref_mps`` is the floor of the relative speed in C (the autopilot's speed reference).
     """
-    # CPA along each prediction, passing geometry at CPA and hazard C R of the relevant targets (compiled, planner.cpa)
-    cpa, tcpa, side, crosses_ahead, aspect_cpa, hazard, hazard_time, tail, tail_time = cpa_and_hazard(
+    # CPA along each prediction, passing geometry at CPA and hazard C R of the relevant targets (planner.cpa), then
+    # the rules: one compiled call
+    values, side, ahead, codes = frozen(*_measure_kernel(
         pred.north_m, pred.east_m, pred.velocity_north_mps, pred.velocity_east_mps, pred.time_s, targets_north_m,
-        targets_east_m, targets_vn_mps, targets_ve_mps, np.ascontiguousarray(targets_course_rad, dtype=np.float64),
-        float(own_course_rad), safe_distance_m, relevant, params.k_coll, params.p_exponent, params.q_exponent,
-        float(speed_ref_mps), params.horizon_s)
-    violation, transition = _judge(cpa, side, crosses_ahead, aspect_cpa, encounter, contact_m, course_offsets_rad,
-                                   params, assessed, stand_on_stage, maneuvering)
-    return Measures(*_readonly(cpa, tcpa, side, crosses_ahead, violation, transition, hazard, hazard_time, tail,
-                               tail_time, aspect_cpa))
+        targets_east_m, targets_vn_mps, targets_ve_mps, _f64(targets_course_rad), float(own_course_rad),
+        safe_distance_m, relevant, params.k_coll, params.p_exponent, params.q_exponent, float(speed_ref_mps),
+        params.horizon_s, encounter.situation, encounter.relative_bearing_rad, encounter.aspect_rad, assessed,
+        stand_on_stage, _f64(contact_m), _f64(course_offsets_rad), maneuvering, float(params.side_deadband_rad)))
+    return Measures(cpa_m=values[CPA_M], tcpa_s=values[TCPA_S], side_at_cpa=side, crosses_ahead=ahead,
+                    violation=codes[0], transition=codes[1], hazard=values[HAZARD],
+                    hazard_time_s=values[HAZARD_TIME_S], tail_hazard=values[TAIL_HAZARD],
+                    tail_hazard_time_s=values[TAIL_TIME_S], aspect_at_cpa_rad=values[ASPECT_RAD])
 
 
 def rejudge(m: Measures, encounter: enc.Encounter, contact_m: Array, course_offsets_rad: Array, params: SbmpcParams,
@@ -196,9 +212,10 @@ def rejudge(m: Measures, encounter: enc.Encounter, contact_m: Array, course_offs
     CPA, passing geometry and hazards do not depend on the stages, so they are kept (no second CPA pass); the
     arguments mean what they mean in :func:`measure`.
     """
-    violation, transition = _judge(m.cpa_m, m.side_at_cpa, m.crosses_ahead, m.aspect_at_cpa_rad, encounter, contact_m,
-                                   course_offsets_rad, params, assessed, stand_on_stage, maneuvering)
-    return replace(m, violation=_readonly(violation)[0], transition=_readonly(transition)[0])
+    codes, = frozen(_rules(m.cpa_m, m.side_at_cpa, m.crosses_ahead, m.aspect_at_cpa_rad, encounter.situation,
+                           encounter.relative_bearing_rad, encounter.aspect_rad, assessed, stand_on_stage,
+                           _f64(contact_m), _f64(course_offsets_rad), maneuvering, float(params.side_deadband_rad)))
+    return replace(m, violation=codes[0], transition=codes[1])
 
 
 def with_port_turns_against(m: Measures, seen: NDArray[np.bool_], situation: NDArray[np.int64],
@@ -222,72 +239,132 @@ def with_port_turns_against(m: Measures, seen: NDArray[np.bool_], situation: NDA
     return replace(m, violation=violation)
 
 
-def collision_cost(m: Measures) -> Array:
-    """f_DO: the largest C·R over targets and samples."""
-    return m.hazard.max(axis=1, initial=0.0)
+@njit(cache=True)
+def _block_sum(values: Array, start: int, n: int) -> float:
+    """Σ values[start:start + n], n ≤ 128, in numpy's order: sequential below 8 values, else 8 partial sums."""
+    if n < 8:
+        total = 0.0
+        for i in range(start, start + n):
+            total += values[i]
+        return total
+    r = values[start:start + 8].copy()
+    i = 8
+    while i < n - n % 8:
+        for lane in range(8):
+            r[lane] += values[start + i + lane]
+        i += 8
+    total = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]))
+    while i < n:
+        total += values[start + i]
+        i += 1
+    return total
 
 
-def violation_weights(m: Measures, situation: NDArray[np.int64], params: SbmpcParams) -> Array:
-    """(k, i) COLREG penalty of each candidate's violation towards each target (0 when none).
+@njit(cache=True)
+def _pairwise_sum(values: Array) -> float:
+    """Σ values in numpy's pairwise order (``np.sum``), so that sums keep their bits whichever computes them.
 
-    ``kappa_against`` for a turn against the other vessel's expected action — in a head-on a port turn or a
-    starboard-to-starboard passing (Rule 14(a): each alters to starboard), a port turn of the stand-on vessel
-    for a vessel on her port side (Rule 17(c)) — since the other vessel's own action (to starboard) then closes
-    the two ships instead of opening them; κ for any other (crossing ahead, a port turn in a give-way crossing,
-    manoeuvring at 17(a)(i), standing on into a collision, which the collision term weighs anyway).
+    Above 128 values numpy sums the two halves (the first a multiple of 8 long) apart; the halving runs here on
+    an explicit stack, since numba caches no recursive function.
     """
-    v = m.violation
-    port_turn_against = (v == VIOLATION_PORT_TURN) & (situation != enc.CROSSING_GIVE_WAY)[None, :]
-    against = (v == VIOLATION_STARBOARD_PASSING) | port_turn_against
-    return np.where(v == NO_VIOLATION, 0.0, np.where(against, params.kappa_against, params.kappa))
+    n = values.shape[0]
+    if n <= 128:
+        return _block_sum(values, 0, n)
+    depth = 2 * (64 + 1)
+    starts, sizes = np.empty(depth, dtype=np.int64), np.empty(depth, dtype=np.int64)
+    combine = np.empty(depth, dtype=np.bool_)
+    sums = np.empty(depth)
+    starts[0], sizes[0], combine[0] = 0, n, False
+    top, done = 1, 0
+    while top > 0:
+        top -= 1
+        start, size = starts[top], sizes[top]
+        if combine[top]:  # both halves summed: left + right
+            done -= 1
+            sums[done - 1] = sums[done - 1] + sums[done]
+        elif size <= 128:
+            sums[done] = _block_sum(values, start, size)
+            done += 1
+        else:
+            half = size // 2
+            half -= half % 8
+            combine[top] = True  # revisited after both halves, which are popped left first
+            starts[top + 1], sizes[top + 1], combine[top + 1] = start + half, size - half, False
+            starts[top + 2], sizes[top + 2], combine[top + 2] = start, half, False
+            top += 3
+    return sums[0]
 
 
-def colregs_cost(m: Measures, situation: NDArray[np.int64], params: SbmpcParams) -> Array:
-    """f_CLRG: the sum over targets of the weight of the rule broken towards each (:func:`violation_weights`).
+@njit(cache=True)
+def _terms_kernel(hazard: Array, violation: NDArray[np.int64], transition: NDArray[np.int64],
+                  situation: NDArray[np.int64], course_offsets_rad: Array, speed_factors: Array,
+                  last_course_offset_rad: float, last_speed_factor: float, switch_cost: float, kappa: float,
+                  kappa_against: float, kappa_tc: float, k_p: float, k_chi_starboard: float, k_chi_port: float,
+                  k_dp: float, k_dchi_starboard: float, k_dchi_port: float, min_alteration_rad: float,
+                  small_change_cost: float) -> Array:
+    """The (8, k) block: the seven terms in ``COST_NAMES`` order, then their sum (added in that order from 0)."""
+    n_cand, n_targets = hazard.shape
+    out = np.empty((8, n_cand))
+    weights = np.empty(n_targets)
+    for k in range(n_cand):
+        offset, factor = course_offsets_rad[k], speed_factors[k]
+        collision, transitions = 0.0, False
+        for i in range(n_targets):
+            collision = max(collision, hazard[k, i])
+            transitions = transitions or transition[k, i] != NO_TRANSITION
+            v = violation[k, i]
+            against = v == VIOLATION_STARBOARD_PASSING or (v == VIOLATION_PORT_TURN
+                                                           and situation[i] != enc.CROSSING_GIVE_WAY)
+            weights[i] = 0.0 if v == NO_VIOLATION else (kappa_against if against else kappa)
+        out[0, k] = collision
+        out[1, k] = _pairwise_sum(weights)
+        out[2, k] = kappa_tc * (1.0 if transitions else 0.0)
+        out[3, k] = k_p * (1.0 - factor)
+        out[4, k] = (k_chi_starboard if offset >= 0.0 else k_chi_port) * (offset * offset)
+        speed_change = k_dp * abs(factor - last_speed_factor)
+        if switch_cost != 0.0:
+            only_speed = factor != last_speed_factor and offset == last_course_offset_rad
+            speed_change = speed_change + switch_cost * (1.0 if only_speed else 0.0)
+        out[5, k] = speed_change
+        change = offset - last_course_offset_rad
+        small = change != 0.0 and abs(change) < min_alteration_rad - 1e-12
+        out[6, k] = ((k_dchi_starboard if change >= 0.0 else k_dchi_port) * (change * change)
+                     + switch_cost * (1.0 if offset != last_course_offset_rad else 0.0)
+                     + small_change_cost * (1.0 if small else 0.0))
+        total = 0.0
+        for term in range(7):
+            total = total + out[term, k]
+        out[7, k] = total
+    return out
 
-    Summed, not the largest: in a multi-vessel encounter where every alteration breaks some rule, a candidate
-    that breaks the rule towards one more vessel must still cost more.
+
+def cost_terms(m: Measures, situation: NDArray[np.int64], course_offsets_rad: Array, speed_factors: Array,
+               params: SbmpcParams, last_course_offset_rad: float = 0.0, last_speed_factor: float = 1.0,
+               switch_cost: float = 0.0) -> tuple[dict[str, Array], Array]:
+    """The seven terms (module docstring) as read-only (k,) arrays by name, and their total (one compiled call).
+
+    - collision: the largest C·R over targets (``m.hazard``);
+    - colregs: the sum over targets of the weight of the rule broken towards each, summed (not the largest: in
+      a multi-vessel encounter where every alteration breaks some rule, a candidate that breaks the rule towards
+      one more vessel must still cost more). The weight is ``kappa_against`` for a turn against the other
+      vessel's expected action — in a head-on a port turn or a starboard-to-starboard passing (Rule 14(a): each
+      alters to starboard), a port turn of the stand-on vessel for a vessel on her port side (Rule 17(c)) —
+      since the other vessel's own action (to starboard) then closes the two ships instead of opening them; κ
+      for any other (crossing ahead, a port turn in a give-way crossing, manoeuvring at 17(a)(i), standing on
+      into a collision, which the collision term weighs anyway);
+    - transition: κ_TC when the candidate triggers any Hagen-2018 transition (assessed targets);
+    - speed_deviation K_P (1 − P); course_deviation K_χ χ_ca², K_χ for starboard or port offsets;
+    - speed_change K_ΔP |P − P_last|, plus ``switch_cost`` when only the speed factor leaves the offsets in force;
+    - course_change K_Δχ (χ_ca − χ_last)², K_Δχ for a change to starboard or to port, plus ``switch_cost`` for
+      every other course offset (while a maneuver is in force the planner passes ``switch_cost`` > 0: Rules 8
+      and 16, hold one substantial action unless another is markedly better), plus ``params.switch_cost`` for a
+      change smaller than ``min_alteration_rad`` (Rule 8(b): no small alterations).
+
+    The total is the sum of the seven in ``COST_NAMES`` order.
     """
-    return violation_weights(m, situation, params).sum(axis=1)
-
-
-def transition_cost(m: Measures, params: SbmpcParams) -> Array:
-    """f_Trans = κ_TC when the candidate triggers any Hagen-2018 transition (assessed targets)."""
-    return params.kappa_tc * (m.transition != NO_TRANSITION).any(axis=1)
-
-
-def speed_deviation_cost(speed_factors: Array, params: SbmpcParams) -> Array:
-    """f_Uref = K_P (1 − P)."""
-    return params.k_p * (1.0 - speed_factors)
-
-
-def course_deviation_cost(course_offsets_rad: Array, params: SbmpcParams) -> Array:
-    """f_χref = K_χ χ_ca², with K_χ for starboard or port offsets."""
-    weight = np.where(course_offsets_rad >= 0.0, params.k_chi_starboard, params.k_chi_port)
-    return weight * course_offsets_rad**2
-
-
-def speed_change_cost(speed_factors: Array, last_speed_factor: float, params: SbmpcParams,
-                      course_offsets_rad: Array | None = None, last_course_offset_rad: float = 0.0,
-                      switch_cost: float = 0.0) -> Array:
-    """f_ΔU = K_ΔP |P − P_last|, plus ``switch_cost`` when only the speed factor leaves the maneuver in force."""
-    cost = params.k_dp * np.abs(speed_factors - last_speed_factor)
-    if switch_cost and course_offsets_rad is not None:
-        switch = (speed_factors != last_speed_factor) & (course_offsets_rad == last_course_offset_rad)
-        cost = cost + switch_cost * switch
-    return cost
-
-
-def course_change_cost(course_offsets_rad: Array, last_course_offset_rad: float, params: SbmpcParams,
-                       switch_cost: float = 0.0) -> Array:
-    """f_Δχ = K_Δχ (χ_ca − χ_last)², K_Δχ for a change to starboard or to port, plus the switching cost.
-
-    While a maneuver is in force the planner passes ``switch_cost`` > 0: every candidate with another course
-    offset pays it (Rules 8 and 16: hold one substantial action unless another is markedly better). A change
-    smaller than ``min_alteration_rad`` pays ``params.switch_cost`` too (Rule 8(b): no small alterations).
-    """
-    change = course_offsets_rad - last_course_offset_rad
-    weight = np.where(change >= 0.0, params.k_dchi_starboard, params.k_dchi_port)
-    small = (change != 0.0) & (np.abs(change) < params.min_alteration_rad - 1e-12)
-    moved = course_offsets_rad != last_course_offset_rad
-    return weight * change**2 + switch_cost * moved + params.switch_cost * small
+    out, = frozen(_terms_kernel(
+        m.hazard, m.violation, m.transition, situation, _f64(course_offsets_rad), _f64(speed_factors),
+        float(last_course_offset_rad), float(last_speed_factor), float(switch_cost), params.kappa,
+        params.kappa_against, params.kappa_tc, params.k_p, params.k_chi_starboard, params.k_chi_port, params.k_dp,
+        params.k_dchi_starboard, params.k_dchi_port, params.min_alteration_rad, params.switch_cost))
+    return dict(zip(COST_NAMES, out[:7], strict=True)), out[7]

@@ -22,6 +22,9 @@ from colav_explain.sim.vessel_models import wrap_kernel
 
 Array = NDArray[np.float64]
 
+CPA_M, TCPA_S, ASPECT_RAD, HAZARD, HAZARD_TIME_S, TAIL_HAZARD, TAIL_TIME_S = range(7)
+"""Rows of the (7, k, i) values block of :func:`cpa_and_hazard`."""
+
 
 @njit(cache=True)
 def _power(base: float, exponent: float) -> float:
@@ -45,15 +48,15 @@ def cpa_and_hazard(own_north_m: Array, own_east_m: Array, own_vn_mps: Array, own
                    targets_course_rad: Array, own_course_rad: float, safe_distance_m: Array,
                    counted: NDArray[np.bool_], k_coll: float, p_exponent: float, q_exponent: float,
                    speed_floor_mps: float = 0.0,
-                   tail_s: float = 0.0) -> tuple[Array, Array, NDArray[np.int64], NDArray[np.bool_], Array, Array,
-                                                 Array, Array, Array]:
-    """CPA, passing geometry and hazard of every candidate (k) × target (i), as (k, i) arrays.
+                   tail_s: float = 0.0) -> tuple[Array, NDArray[np.int64], NDArray[np.bool_]]:
+    """CPA, passing geometry and hazard of every candidate (k) × target (i).
 
-    Returns the CPA distance (m) and time (s); at the CPA, the side the target passes on (+1 starboard, −1
-    port, relative to the own ship's heading there, ``own_course_rad`` when it is nearly stopped), whether the
-    own ship is ahead of the target's beam (1 µm margin: frame-independent ties) and the own ship's bearing
-    from the target's course (rad); the hazard C·R over the samples (0 where none) and its time (s, nan where
-    none); the tail hazard and its time (0 and nan without a tail). Own arrays are (n_candidates, n_samples + 1),
+    Returns the (7, k, i) values block, its rows named by the constants above: the CPA distance (m) and time
+    (s); the own ship's bearing from the target's course at the CPA (rad); the hazard C·R over the samples (0
+    where none) and its time (s, nan where none); the tail hazard and its time (0 and nan without a tail). Then
+    the (k, i) side the target passes on at the CPA (+1 starboard, −1 port, relative to the own ship's heading
+    there, ``own_course_rad`` when it is nearly stopped) and whether the own ship is then ahead of the target's
+    beam (1 µm margin: frame-independent ties). Own arrays are (n_candidates, n_samples + 1),
     target positions (n_targets, n_samples + 1), the rest per target. The relative speed in C is at least
     ``speed_floor_mps`` (a close pass while overtaking is no safer).
     """
@@ -120,4 +123,4 @@ def cpa_and_hazard(own_north_m: Array, own_east_m: Array, own_vn_mps: Array, own
                         top, top_j = value, j
             if top > 0.0:
                 out[3, k, i], out[4, k, i] = top, time_s[top_j]
-    return out[0], out[1], side, ahead, out[2], out[3], out[4], out[5], out[6]
+    return out, side, ahead

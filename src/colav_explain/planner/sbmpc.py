@@ -153,10 +153,15 @@ def _find(offsets: Array, factors: Array, course_offset_rad: float, speed_factor
     return int(hit[0]) if hit.size else None
 
 
+@njit(cache=True)
 def _choose(total: Array, offsets: Array, factors: Array) -> int:
-    """Argmin of the total; exact ties go to the smaller |χ_ca|, then the higher P, then starboard."""
-    order = np.lexsort((-offsets, -factors, np.abs(offsets), total))
-    return int(order[0])
+    """Argmin of the total; exact ties go to the smaller |χ_ca|, then the higher P, then starboard, then the first."""
+    best = 0
+    for k in range(1, total.shape[0]):
+        if (total[k], abs(offsets[k]), -factors[k], -offsets[k]) < (total[best], abs(offsets[best]), -factors[best],
+                                                                     -offsets[best]):
+            best = k
+    return best
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -437,22 +442,8 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     memory_in = memory if active else NOMINAL_MEMORY
     in_force = active and (memory_in.course_offset_rad != 0.0 or memory_in.speed_factor != 1.0 or recent)
     switch = params.recent_switch_cost if recent else params.switch_cost
-    terms = {
-        "collision": costs.collision_cost(m),
-        "colregs": costs.colregs_cost(m, encounter.situation, params),
-        "transition": costs.transition_cost(m, params),
-        "speed_deviation": costs.speed_deviation_cost(factors, params),
-        "course_deviation": costs.course_deviation_cost(offsets, params),
-        "speed_change": costs.speed_change_cost(factors, memory_in.speed_factor, params, offsets,
-                                                memory_in.course_offset_rad, switch if in_force else 0.0),
-        "course_change": costs.course_change_cost(offsets, memory_in.course_offset_rad, params,
-                                                  switch if in_force else 0.0),
-    }
-    total = np.zeros(offsets.shape[0])
-    for name in costs.COST_NAMES:
-        terms[name] = readonly(terms[name])
-        total = total + terms[name]
-    total.setflags(write=False)
+    terms, total = costs.cost_terms(m, encounter.situation, offsets, factors, params, memory_in.course_offset_rad,
+                                    memory_in.speed_factor, switch if in_force else 0.0)
     chosen = _choose(total, offsets, factors)
     held = tuple((tid, int(code)) for tid, code, a in zip(tg.ids, encounter.situation, assessed, strict=True)
                  if a and code)
