@@ -113,22 +113,24 @@ def classify(own_north_m: float, own_east_m: float, own_course_rad: float, own_s
     return Encounter(situation, rng, brg, rel, aspect, cpa, tcpa)
 
 
-def stand_on_stage(situation: NDArray[np.int64], cpa_m: NDArray[np.float64], entry_s: NDArray[np.float64],
-                   safe_distance_m: NDArray[np.float64], params: SbmpcParams) -> NDArray[np.int64]:
-    """Rule 17 stage per target for a stand-on own ship (crossing stand-on or overtaken).
+@njit(cache=True)
+def stand_on_stage(situation: int, cpa_m: float, entry_s: float, safe_distance_m: float, may_act_s: float,
+                   must_act_s: float) -> int:
+    """Rule 17 stage of one target for a stand-on own ship (crossing stand-on or overtaken); compiled.
 
-    From the straight-line track: while its CPA is clear of d_safe,i, or it enters d_safe,i later than
-    ``stand_on_may_act_tcpa_s`` from now (``entry_s``), keep course and speed (17(a)(i)); once the give-way vessel
-    has not acted by then, the own ship may act alone (17(a)(ii)); below ``stand_on_must_act_tcpa_s`` it must act
-    (17(b)). (The parameter names keep "tcpa" from the scenario format; the time is to the entry into d_safe,i.)
+    From the straight-line track: while its CPA is clear of d_safe,i (m), or it enters d_safe,i later than
+    ``may_act_s`` (``stand_on_may_act_tcpa_s``) from now (``entry_s``, s), keep course and speed (17(a)(i)); once
+    the give-way vessel has not acted by then, the own ship may act alone (17(a)(ii)); below ``must_act_s``
+    (``stand_on_must_act_tcpa_s``) it must act (17(b)). (The parameter names keep "tcpa" from the scenario format;
+    the time is to the entry into d_safe,i.)
     """
-    stand_on = (situation == CROSSING_STAND_ON) | (situation == OVERTAKEN)
+    stand_on = situation == CROSSING_STAND_ON or situation == OVERTAKEN
     risk = cpa_m < safe_distance_m
-    stage = np.where(stand_on, STAND_ON_KEEP, STAND_ON_NONE)
+    stage = STAND_ON_KEEP if stand_on else STAND_ON_NONE
     # thresholds compared with a 1 µs margin: a designed geometry often puts the TCPA exactly on them, and the
     # decision must not depend on rounding (the same in every frame)
-    stage = np.where(stand_on & risk & (entry_s <= params.stand_on_may_act_tcpa_s + TIE_S), STAND_ON_MAY_ACT, stage)
-    stage = np.where(stand_on & risk & (entry_s <= params.stand_on_must_act_tcpa_s + TIE_S), STAND_ON_MUST_ACT, stage)
-    out = stage.astype(np.int64)
-    out.setflags(write=False)
-    return out
+    if stand_on and risk and entry_s <= may_act_s + TIE_S:
+        stage = STAND_ON_MAY_ACT
+    if stand_on and risk and entry_s <= must_act_s + TIE_S:
+        stage = STAND_ON_MUST_ACT
+    return stage

@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 from colav_explain.planner import cost as costs
 from colav_explain.planner import encounter as enc
 from colav_explain.planner.cost import Measures
-from colav_explain.planner.encounter import Encounter, stand_on_stage
+from colav_explain.planner.encounter import Encounter
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.prediction import OwnPrediction, predict_own, predict_targets
 from colav_explain.sim.guidance import guide
@@ -139,18 +139,33 @@ class PlanResult:
         return _find(self.course_offsets_rad, self.speed_factors, course_offset_rad, speed_factor)
 
 
+def candidate_grid(params: SbmpcParams) -> tuple[Array, Array, int]:
+    """All (χ_ca, P) pairs: speed factors in the given order, course offsets inside each (read-only, shared), and
+    the index of the nominal candidate (χ_ca = 0, P = 1)."""
+    return _grid(params.course_offsets_rad, params.speed_factors)
+
+
 @lru_cache(maxsize=8)
-def candidate_grid(params: SbmpcParams) -> tuple[Array, Array]:
-    """All (χ_ca, P) pairs: speed factors in the given order, course offsets inside each (read-only, shared)."""
-    offsets = np.tile(np.asarray(params.course_offsets_rad, float), len(params.speed_factors))
-    factors = np.repeat(np.asarray(params.speed_factors, float), len(params.course_offsets_rad))
-    return readonly(offsets), readonly(factors)
+def _grid(course_offsets_rad: tuple[float, ...], speed_factors: tuple[float, ...]) -> tuple[Array, Array, int]:
+    """:func:`candidate_grid`, cached on the two tuples (a pure function; hashing them is cheaper than the params)."""
+    offsets = np.tile(np.asarray(course_offsets_rad, float), len(speed_factors))
+    factors = np.repeat(np.asarray(speed_factors, float), len(course_offsets_rad))
+    return readonly(offsets), readonly(factors), int(np.flatnonzero((offsets == 0.0) & (factors == 1.0))[0])
+
+
+@njit(cache=True)
+def _index(offsets: Array, factors: Array, course_offset_rad: float, speed_factor: float) -> int:
+    """Index of the first candidate with these offsets (to 1e-9), or −1."""
+    for k in range(offsets.shape[0]):
+        if abs(offsets[k] - course_offset_rad) < 1e-9 and abs(factors[k] - speed_factor) < 1e-9:
+            return k
+    return -1
 
 
 def _find(offsets: Array, factors: Array, course_offset_rad: float, speed_factor: float) -> int | None:
     """Index of the candidate with these offsets (to 1e-9), or None."""
-    hit = np.flatnonzero((np.abs(offsets - course_offset_rad) < 1e-9) & (np.abs(factors - speed_factor) < 1e-9))
-    return int(hit[0]) if hit.size else None
+    k = _index(offsets, factors, float(course_offset_rad), float(speed_factor))
+    return None if k < 0 else k
 
 
 @njit(cache=True)
@@ -166,23 +181,28 @@ def _choose(total: Array, offsets: Array, factors: Array) -> int:
 
 @dataclass(frozen=True, slots=True, eq=False)
 class _Assessment:
-    """The per-target quantities at the planning time that do not depend on the planner memory (one kernel call)."""
+    """The per-target quantities at the planning time, the planner memory applied (one kernel call)."""
 
     encounter: Encounter
-    """The situations as classified now (held situations not yet applied)."""
+    """The situations, a held situation kept for a target still in play (``PlannerMemory.situations``)."""
     contact_m: Array
     """Hull-contact distance (L_own + L_i) / 2."""
     safe_m: Array
     """d_safe,i."""
-    entry_s: Array
-    """When the straight-line track first comes within d_safe,i (0: inside, inf: never; Rule 17 stages)."""
     passed: NDArray[np.bool_]
     """Passed and clear: the range opening beyond d_safe,i."""
-    near: NDArray[np.bool_]
-    """Within d_init and not passed."""
-    risk: NDArray[np.bool_]
-    """A Rule 7 risk of collision: the range closing and the straight-line track within d_close + (d_safe,i −
-    d_safe) of the own ship within ``risk_time_s``."""
+    assessed: NDArray[np.bool_]
+    """COLREG-assessed: a Rule 7 risk of collision (the range closing and the straight-line track within d_close +
+    (d_safe,i − d_safe) of the own ship within ``risk_time_s``) or a held situation, within d_init, not passed
+    and, when passed after being in play (``PlannerMemory.passed``), a new risk of collision (its track entering
+    d_safe,i itself within ``risk_time_s``, not the wider Rule 7 ring), and a situation."""
+    kept_passed: NDArray[np.bool_]
+    """The passed targets kept from assessment only by that hysteresis (a Rule 7 risk, but no new one)."""
+    held_in_play: NDArray[np.bool_]
+    """In play at the last plan (``PlannerMemory.in_play``) and not yet passed."""
+    stage: NDArray[np.int64]
+    """Rule 17 stage per assessed target (``encounter.stand_on_stage``), never going back from 17(a)(ii)/(b) once
+    reached (``PlannerMemory.stand_on``)."""
 
 
 @njit(cache=True)
@@ -199,20 +219,23 @@ def _entry_time_s(range_m: float, cpa_m: float, tcpa_s: float, speed_mps: float,
 def _assess_kernel(own_north_m: float, own_east_m: float, own_course_rad: float, own_speed_mps: float,
                    own_vn_mps: float, own_ve_mps: float, own_length_m: float, north_m: Array, east_m: Array,
                    course_rad: Array, speed_mps: Array, vn_mps: Array, ve_mps: Array, length_m: Array,
-                   d_safe_m: float, domain_lengths: float, d_close_m: float, risk_time_s: float, d_init_m: float,
-                   moving_speed_mps: float, head_on_angle_rad: float,
-                   overtaking_angle_rad: float) -> tuple[NDArray[np.int64], Array, Array, NDArray[np.bool_]]:
-    """Situations and the rows of :class:`_Assessment` for every target.
+                   held_situation: NDArray[np.int64], held_stage: NDArray[np.int64], was_passed: NDArray[np.bool_],
+                   was_in_play: NDArray[np.bool_], d_safe_m: float, domain_lengths: float, d_close_m: float,
+                   risk_time_s: float, d_init_m: float, moving_speed_mps: float, head_on_angle_rad: float,
+                   overtaking_angle_rad: float, may_act_s: float,
+                   must_act_s: float) -> tuple[NDArray[np.int64], Array, Array, NDArray[np.bool_]]:
+    """The rows of :class:`_Assessment` for every target (``held_situation`` −1: none held).
 
-    Returns the situation codes, their (6, n) geometry (``encounter._classify_kernel``), the (3, n) contact
-    distance, d_safe,i and entry time into d_safe,i, and the (3, n) passed, near and risk flags.
+    Returns the (2, n) situation and stage codes, the (6, n) geometry (``encounter._classify_kernel``), the
+    (2, n) contact distance and d_safe,i, and the (4, n) passed, assessed, kept-passed and held-in-play flags.
     """
     situation, geometry = enc._classify_kernel(own_north_m, own_east_m, own_course_rad, own_speed_mps, north_m, east_m,
                                                course_rad, speed_mps, moving_speed_mps, head_on_angle_rad,
                                                overtaking_angle_rad)
     n = north_m.shape[0]
-    rings = np.empty((3, n))
-    flags = np.empty((3, n), dtype=np.bool_)
+    codes = np.empty((2, n), dtype=np.int64)
+    rings = np.empty((2, n))
+    flags = np.empty((4, n), dtype=np.bool_)
     for i in range(n):
         rng, cpa, tcpa = geometry[0, i], geometry[4, i], geometry[5, i]
         contact = 0.5 * (own_length_m + length_m[i])
@@ -222,69 +245,62 @@ def _assess_kernel(own_north_m: float, own_east_m: float, own_course_rad: float,
         entry = _entry_time_s(rng, cpa, tcpa, speed, safe)
         risk_entry = _entry_time_s(rng, cpa, tcpa, speed, safe + d_close_m - d_safe_m)
         passed = tcpa <= 0.0 and rng > safe
-        rings[0, i], rings[1, i], rings[2, i] = contact, safe, entry
-        flags[0, i], flags[1, i] = passed, rng < d_init_m and not passed
-        flags[2, i] = tcpa > 0.0 and risk_entry <= risk_time_s + enc.TIE_S
-    return situation, geometry, rings, flags
+        near = rng < d_init_m and not passed
+        risk = tcpa > 0.0 and risk_entry <= risk_time_s + enc.TIE_S
+        # situation hysteresis: a target passed after being in play needs a new risk of collision (its track
+        # entering d_safe,i itself, not the wider Rule 7 ring) to be assessed again
+        new_risk = tcpa > 0.0 and entry <= risk_time_s + enc.TIE_S
+        held = held_situation[i]
+        candidate = near and (risk or held >= 0) and (not was_passed[i] or new_risk)
+        code = situation[i]
+        if candidate and held > 0:
+            code = held
+        assessed = candidate and code != enc.NONE
+        stage = enc.stand_on_stage(code if assessed else enc.NONE, cpa, entry, safe, may_act_s, must_act_s)
+        if stage != enc.STAND_ON_NONE:
+            stage = max(stage, held_stage[i])
+        codes[0, i], codes[1, i] = code, stage
+        rings[0, i], rings[1, i] = contact, safe
+        flags[0, i], flags[1, i] = passed, assessed
+        flags[2, i] = near and risk and was_passed[i] and not new_risk
+        flags[3, i] = was_in_play[i] and not passed
+    return codes, geometry, rings, flags
 
 
-def _assess(observation: Observation, params: SbmpcParams) -> _Assessment:
-    """Classify every target and measure its distances and straight-line entry times (one compiled call).
+def _assess(observation: Observation, memory: PlannerMemory, params: SbmpcParams, vn_mps: Array,
+            ve_mps: Array) -> _Assessment:
+    """Classify every target, measure its distances and apply the planner memory (one compiled call).
 
     d_safe,i = max(d_safe, target_domain_lengths L_i) + (L_own + L_i) / 2: the clearance between hull ends is
-    the own ship's safety distance, or the target's own domain abeam when that is larger (a big ship).
+    the own ship's safety distance, or the target's own domain abeam when that is larger (a big ship). The
+    action points of Rule 17 are times before the straight-line track enters d_safe,i (not before the CPA): a
+    slow overtaker, or a big target with a large domain, is inside the own ship's safety distance long before
+    its CPA. ``vn_mps``, ``ve_mps``: the targets' velocities (``TargetStates.velocity``).
     """
     own, tg = observation.own, observation.targets
-    vn, ve = tg.velocity()
     own_vn, own_ve = own.speed_mps * np.cos(own.course_rad), own.speed_mps * np.sin(own.course_rad)
+    situations, stages = dict(memory.situations), dict(memory.stand_on)
+    passed, in_play = set(memory.passed), set(memory.in_play)
 
     def f64(a: Array) -> Array:
         return np.ascontiguousarray(a, dtype=np.float64).reshape(-1)
 
-    situation, geometry, rings, flags = _assess_kernel(
+    codes, geometry, rings, flags = _assess_kernel(
         float(own.north_m), float(own.east_m), float(own.course_rad), float(own.speed_mps), float(own_vn),
         float(own_ve), float(own.model.length_m), f64(tg.north_m), f64(tg.east_m), f64(tg.course_rad),
-        f64(tg.speed_mps), f64(vn), f64(ve), f64(tg.length_m), float(params.d_safe_m),
+        f64(tg.speed_mps), f64(vn_mps), f64(ve_mps), f64(tg.length_m),
+        np.array([situations.get(tid, -1) for tid in tg.ids], dtype=np.int64),
+        np.array([stages.get(tid, 0) for tid in tg.ids], dtype=np.int64),
+        np.array([tid in passed for tid in tg.ids], dtype=np.bool_),
+        np.array([tid in in_play for tid in tg.ids], dtype=np.bool_), float(params.d_safe_m),
         float(params.target_domain_lengths), float(params.d_close_m), float(params.risk_time_s),
         float(params.d_init_m), float(params.moving_speed_mps), float(params.head_on_angle_rad),
-        float(params.overtaking_angle_rad))
-    for a in (situation, geometry, rings, flags):
-        a.setflags(write=False)
+        float(params.overtaking_angle_rad), float(params.stand_on_may_act_tcpa_s),
+        float(params.stand_on_must_act_tcpa_s))
+    costs.frozen(codes, geometry, rings, flags)
     rng, brg, rel, aspect, cpa, tcpa = geometry
-    return _Assessment(Encounter(situation, rng, brg, rel, aspect, cpa, tcpa), rings[0], rings[1], rings[2],
-                       flags[0], flags[1], flags[2])
-
-
-def _encounter(observation: Observation, a: _Assessment, memory: PlannerMemory,
-               params: SbmpcParams) -> tuple[Encounter, NDArray[np.bool_], NDArray[np.bool_]]:
-    """The encounter (held situations applied), the COLREG-assessed targets and the passed ones held back.
-
-    The third mask marks the passed targets kept from assessment only by the hysteresis (``PlannerMemory.passed``:
-    a Rule 7 risk, but no new one).
-    """
-    tg = observation.targets
-    encounter = a.encounter
-    held = dict(memory.situations)
-    was_held = np.array([tid in held for tid in tg.ids], dtype=bool)
-    # situation hysteresis: a target passed after being in play needs a new risk of collision (its track entering
-    # d_safe,i itself, not the wider Rule 7 ring) to be assessed again
-    new_risk = (encounter.tcpa_s > 0.0) & (a.entry_s <= params.risk_time_s + enc.TIE_S)
-    was_passed = np.array([tid in memory.passed for tid in tg.ids], dtype=bool)
-    candidate = a.near & (a.risk | was_held) & (~was_passed | new_risk)
-    if held:
-        codes = encounter.situation.tolist()
-        situation = np.array([held.get(tid, 0) or code if candidate[i] else code
-                              for i, (tid, code) in enumerate(zip(tg.ids, codes, strict=True))], dtype=np.int64)
-        situation.setflags(write=False)
-        encounter = replace(encounter, situation=situation)
-    kept_passed = a.near & a.risk & was_passed & ~new_risk
-    return encounter, readonly(candidate & (encounter.situation != enc.NONE), bool), readonly(kept_passed, bool)
-
-
-def _held_in_play(observation: Observation, a: _Assessment, memory: PlannerMemory) -> NDArray[np.bool_]:
-    """Targets in play at the last plan and not yet passed (``PlannerMemory.in_play``)."""
-    held = set(memory.in_play)
-    return readonly(np.array([tid in held for tid in observation.targets.ids], dtype=bool) & ~a.passed, bool)
+    return _Assessment(Encounter(codes[0], rng, brg, rel, aspect, cpa, tcpa), rings[0], rings[1], flags[0], flags[1],
+                       flags[2], flags[3], codes[1])
 
 
 def _recent_change(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -> bool:
@@ -313,76 +329,82 @@ def is_active(observation: Observation, params: SbmpcParams, memory: PlannerMemo
     When this is False, :func:`plan` is inactive too and chooses the nominal candidate (a superset test).
     """
     memory = memory or NOMINAL_MEMORY
-    a = _assess(observation, params)
-    _, assessed, kept_passed = _encounter(observation, a, memory, params)
+    a = _assess(observation, memory, params, *observation.targets.velocity())
     # a passed target kept from assessment only by the memory keeps the planner running, so the memory is kept
-    return bool(assessed.any() or kept_passed.any() or _recent_change(observation, memory, params)
-                or _held_in_play(observation, a, memory).any()
-                or _may_come_close(observation, params, a.safe_m).any())
+    return bool(a.assessed.any() or a.kept_passed.any() or _recent_change(observation, memory, params)
+                or a.held_in_play.any() or _may_come_close(observation, params, a.safe_m).any())
 
 
-def _stand_on_stages(observation: Observation, encounter: Encounter, assessed: NDArray[np.bool_], a: _Assessment,
-                     memory: PlannerMemory, params: SbmpcParams) -> NDArray[np.int64]:
-    """Rule 17 stage per target, never going back from 17(a)(ii)/(b) once reached (held in memory).
+@njit(cache=True)
+def _judge_hazards(hazard: Array, hazard_time_s: Array, tail_hazard: Array, tail_time_s: Array,
+                   in_play: NDArray[np.bool_], stand_on_keep: NDArray[np.bool_],
+                   keep_index: int) -> tuple[Array, NDArray[np.bool_]]:
+    """The hazards the costs count, as a (2, k, i) block (hazard, its time in s), and (2, i) flags per target.
 
-    The action points are times before the straight-line track enters d_safe,i (not before the CPA): a slow
-    overtaker, or a big target with a large domain, is inside the own ship's safety distance long before its CPA.
+    1. The tails: once some target is in play (``in_play``: COLREG-assessed or held in play, or inside d_safe,i
+       within the horizon for some candidate), every target's hazard is the straight-line tail beyond the horizon
+       where that is larger: whether the planner acts is still decided within the horizon, but a candidate that
+       merely postpones a closest approach past the horizon is no longer clear (``planner.cpa``).
+    2. Rule 17(a)(i) (``stand_on_keep`` targets): a stand-on target's hazard counts only where a candidate makes
+       it worse than standing on. While the give-way vessel still has room to act, the straight-line prediction
+       of the target (which assumes it will not act) is the give-way vessel's problem; the own ship answers only
+       for the risk its own maneuver adds: max(0, H_k,i − H_keep,i), ``keep_index`` being the candidate that
+       keeps course and speed (a difference within 1e-9 of H_keep,i, rounding of equal hazards, is 0). The
+       hazard time is then nan wherever the hazard is 0.
+
+    The flags: some candidate's counted hazard is positive; the keeping candidate's is.
     """
-    stage = stand_on_stage(np.where(assessed, encounter.situation, 0), encounter.cpa_m, a.entry_s, a.safe_m, params)
-    if not memory.stand_on:
-        return stage
-    held = dict(memory.stand_on)
-    before = np.array([held.get(tid, 0) for tid in observation.targets.ids], dtype=np.int64)
-    out = np.where(stage != enc.STAND_ON_NONE, np.maximum(stage, before), stage)
-    return readonly(out, np.int64)
+    n_cand, n_targets = hazard.shape
+    out = np.empty((2, n_cand, n_targets))
+    flags = np.zeros((2, n_targets), dtype=np.bool_)
+    tails = False
+    for i in range(n_targets):
+        tails = tails or in_play[i]
+        for k in range(n_cand):
+            tails = tails or hazard[k, i] > 0.0
+    any_keep = False
+    for i in range(n_targets):
+        any_keep = any_keep or stand_on_keep[i]
+    for k in range(n_cand):
+        for i in range(n_targets):
+            tail = tails and tail_hazard[k, i] > hazard[k, i]
+            out[0, k, i] = tail_hazard[k, i] if tail else hazard[k, i]
+            out[1, k, i] = tail_time_s[k, i] if tail else hazard_time_s[k, i]
+    if any_keep:
+        for i in range(n_targets):
+            if not stand_on_keep[i]:
+                continue
+            kept = out[0, keep_index, i]
+            for k in range(n_cand):
+                worse = out[0, k, i] - kept
+                out[0, k, i] = worse if worse > 1e-9 * kept else 0.0
+        for k in range(n_cand):
+            for i in range(n_targets):
+                if not out[0, k, i] > 0.0:
+                    out[1, k, i] = np.nan
+    for i in range(n_targets):
+        flags[1, i] = out[0, keep_index, i] > 0.0
+        for k in range(n_cand):
+            flags[0, i] = flags[0, i] or out[0, k, i] > 0.0
+    return out, flags
 
 
-def _with_tail(m: Measures) -> Measures:
-    """Every target's hazard, with the straight-line tail beyond the horizon where that is larger.
-
-    The planner counts the tails once some target is in play (COLREG-assessed, inside d_safe,i within the horizon
-    for some candidate, or held in play): whether it acts is still decided within the horizon, but a candidate
-    that merely postpones a closest approach past the horizon is no longer clear (``planner.cpa``).
-    """
-    tail = m.tail_hazard > m.hazard
-    if not tail.any():
-        return m
-    hazard = np.where(tail, m.tail_hazard, m.hazard)
-    hazard_time = np.where(tail, m.tail_hazard_time_s, m.hazard_time_s)
-    hazard.setflags(write=False)
-    hazard_time.setflags(write=False)
-    return replace(m, hazard=hazard, hazard_time_s=hazard_time)
-
-
-def _stand_on_hazard(m: Measures, stage: NDArray[np.int64], keep_index: int) -> Measures:
-    """Rule 17(a)(i): a stand-on target's hazard counts only where a candidate makes it worse than standing on.
-
-    While the give-way vessel still has room to act, the straight-line prediction of the target (which
-    assumes it will not act) is the give-way vessel's problem; the own ship answers only for the risk its
-    own maneuver adds: max(0, H_k,i − H_keep,i), ``keep_index`` being the candidate that keeps course and speed.
-    """
-    keep = stage == enc.STAND_ON_KEEP
-    if not keep.any():
-        return m
-    worse = m.hazard - m.hazard[keep_index][None, :]
-    worse = np.where(worse > 1e-9 * m.hazard[keep_index][None, :], worse, 0.0)  # rounding of equal hazards is 0
-    hazard = np.where(keep[None, :], worse, m.hazard)
-    hazard_time = np.where(hazard > 0.0, m.hazard_time_s, np.nan)
-    hazard.setflags(write=False)
-    hazard_time.setflags(write=False)
-    return replace(m, hazard=hazard, hazard_time_s=hazard_time)
+def _judged(m: Measures, in_play: NDArray[np.bool_], stand_on_keep: NDArray[np.bool_],
+            keep_index: int) -> tuple[Measures, NDArray[np.bool_], NDArray[np.bool_]]:
+    """The measures with the hazards the costs count (:func:`_judge_hazards`) and its two flags per target."""
+    block, flags = costs.frozen(*_judge_hazards(m.hazard, m.hazard_time_s, m.tail_hazard, m.tail_hazard_time_s,
+                                                in_play, stand_on_keep, keep_index))
+    return replace(m, hazard=block[0], hazard_time_s=block[1]), flags[0], flags[1]
 
 
 def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -> PlanResult:
     """Evaluate every candidate behaviour and choose the cheapest (see module docstring)."""
     own, tg = observation.own, observation.targets
-    assessment = _assess(observation, params)
-    contact, safe = assessment.contact_m, assessment.safe_m
-    encounter, assessed, _ = _encounter(observation, assessment, memory, params)
-    stage = _stand_on_stages(observation, encounter, assessed, assessment, memory, params)
     vn, ve = tg.velocity()
-    offsets, factors = candidate_grid(params)
-    nominal = int(np.flatnonzero((offsets == 0.0) & (factors == 1.0))[0])
+    assessment = _assess(observation, memory, params, vn, ve)
+    contact, safe = assessment.contact_m, assessment.safe_m
+    encounter, assessed, stage = assessment.encounter, assessment.assessed, assessment.stage
+    offsets, factors, nominal = candidate_grid(params)
     # Rule 17(a)(i) "keep course and speed": hold the offsets in force (none: follow the autopilot, the route and
     # its speed); a maneuver already under way for another target is kept, not dropped towards the give-way vessel
     in_force_index = _find(offsets, factors, memory.course_offset_rad, memory.speed_factor)
@@ -401,11 +423,6 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
         return costs.measure(pred, tn, te, vn, ve, tg.course_rad, safe, contact, everyone, encounter, own.course_rad,
                              offsets, params, assessed, cost_stage, maneuvering, own.route.speed_mps)
 
-    def with_tails(m: Measures, cost_stage: NDArray[np.int64]) -> Measures:
-        # once the planner acts, it weighs every target's whole passing, the tail included
-        in_play = assessed | (m.hazard > 0.0).any(axis=0) | held_in_play
-        return _stand_on_hazard(_with_tail(m) if in_play.any() else m, cost_stage, keep)
-
     # Rule 17(a)(i) binds only while the own ship is stand-on to every target it answers: a give-way duty to
     # another assessed target, a stand-on target past 17(a)(i), or a hazard from another target that keeping
     # course and speed runs into means it acts anyway (it still must not turn to port for a port-side vessel,
@@ -414,7 +431,7 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     give_way_duty = assessed & ((sit == enc.HEAD_ON) | (sit == enc.OVERTAKING) | (sit == enc.CROSSING_GIVE_WAY))
     acting = bool(give_way_duty.any() or (stage > enc.STAND_ON_KEEP).any())
     cost_stage = readonly(np.where(acting & (stage == enc.STAND_ON_KEEP), enc.STAND_ON_NONE, stage), np.int64)
-    held_in_play = _held_in_play(observation, assessment, memory)
+    held_in_play = assessment.held_in_play
     pred = predict(assessed)
     tn, te = predict_targets(tg.north_m, tg.east_m, vn, ve, pred.time_s)
     tn.setflags(write=False)
@@ -424,15 +441,16 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     if (hazards & ~assessed).any():  # hazard-only targets also hold the maneuver until they are passed
         pred = predict(assessed | hazards, pred)
         m = measured(cost_stage)
-    judged = with_tails(m, cost_stage)
-    kept_into = (judged.hazard[keep] > 0.0) & (cost_stage != enc.STAND_ON_KEEP)
-    if not acting and (cost_stage == enc.STAND_ON_KEEP).any() and kept_into.any():
+    # once the planner acts, it weighs every target's whole passing, the tail included
+    in_play = assessed | held_in_play
+    judged, counted, kept_into = _judged(m, in_play, cost_stage == enc.STAND_ON_KEEP, keep)
+    if not acting and (cost_stage == enc.STAND_ON_KEEP).any() and (kept_into & (cost_stage != enc.STAND_ON_KEEP)).any():
         cost_stage = readonly(np.where(stage == enc.STAND_ON_KEEP, enc.STAND_ON_NONE, stage), np.int64)
         # the same predictions and CPAs judged again: only the violations and transitions change
-        judged = with_tails(costs.rejudge(m, encounter, contact, offsets, params, assessed, cost_stage, maneuvering),
-                            cost_stage)
+        judged, counted, _ = _judged(costs.rejudge(m, encounter, contact, offsets, params, assessed, cost_stage,
+                                                   maneuvering), in_play, cost_stage == enc.STAND_ON_KEEP, keep)
     m = judged
-    hazard_only = readonly(~assessed & (m.hazard > 0.0).any(axis=0), bool)
+    hazard_only = readonly(~assessed & counted, bool)
     # a hazard-only target on a collision course (straight-line CPA inside the Rule 7 ring d_close,i) that only the
     # time window keeps from assessment: a port turn towards it is judged (Rule 14(a), 17(c)); a clear passing is not
     on_course = hazard_only & (encounter.cpa_m < safe + params.d_close_m - params.d_safe_m)
