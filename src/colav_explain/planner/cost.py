@@ -32,8 +32,16 @@ from numba import njit
 from numpy.typing import NDArray
 
 from colav_explain.planner import encounter as enc
-from colav_explain.planner.cpa import ASPECT_RAD, CPA_M, HAZARD, HAZARD_TIME_S, TAIL_HAZARD, TAIL_TIME_S, TCPA_S, \
-    cpa_and_hazard
+from colav_explain.planner.cpa import (
+    ASPECT_RAD,
+    CPA_M,
+    HAZARD,
+    HAZARD_TIME_S,
+    TAIL_HAZARD,
+    TAIL_TIME_S,
+    TCPA_S,
+    cpa_and_hazard,
+)
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.prediction import OwnPrediction
 
@@ -94,7 +102,7 @@ def _rules(cpa: Array, side: NDArray[np.int64], crosses_ahead: NDArray[np.bool_]
            situation: NDArray[np.int64], relative_bearing_rad: Array, aspect_rad: Array, assessed: NDArray[np.bool_],
            stand_on_stage: NDArray[np.int64], contact_m: Array, course_offsets_rad: Array,
            maneuvering: NDArray[np.bool_], band: float) -> NDArray[np.int64]:
-    """The (2, k, i) violation and transition codes, rule by rule; within each, a later rule overrides an earlier one."""
+    """The (2, k, i) violation and transition codes, rule by rule; a later rule overrides an earlier one."""
     n_cand, n_targets = cpa.shape
     codes = np.empty((2, n_cand, n_targets), dtype=np.int64)
     violation, transition = codes[0], codes[1]
@@ -228,6 +236,8 @@ def with_port_turns_against(m: Measures, seen: NDArray[np.bool_], situation: NDA
     candidate brings inside its safety distance is seen by the planner, so these two rules are judged for it too
     (the other rules wait for the assessment; a clear passing is judged for none).
     """
+    if not seen.any():
+        return m
     port_side = relative_bearing_rad < 0.0
     against = seen & ((situation == enc.HEAD_ON) | ((situation == enc.CROSSING_STAND_ON) & port_side)
                       | ((situation == enc.OVERTAKEN) & port_side))

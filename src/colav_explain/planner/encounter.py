@@ -124,7 +124,7 @@ def stand_on_stage(situation: int, cpa_m: float, entry_s: float, safe_distance_m
     (``stand_on_must_act_tcpa_s``) it must act (17(b)). (The parameter names keep "tcpa" from the scenario format;
     the time is to the entry into d_safe,i.)
     """
-    stand_on = situation == CROSSING_STAND_ON or situation == OVERTAKEN
+    stand_on = situation in (CROSSING_STAND_ON, OVERTAKEN)
     risk = cpa_m < safe_distance_m
     stage = STAND_ON_KEEP if stand_on else STAND_ON_NONE
     # thresholds compared with a 1 µs margin: a designed geometry often puts the TCPA exactly on them, and the

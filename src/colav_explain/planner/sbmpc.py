@@ -140,8 +140,10 @@ class PlanResult:
 
 
 def candidate_grid(params: SbmpcParams) -> tuple[Array, Array, int]:
-    """All (χ_ca, P) pairs: speed factors in the given order, course offsets inside each (read-only, shared), and
-    the index of the nominal candidate (χ_ca = 0, P = 1)."""
+    """All (χ_ca, P) pairs and the index of the nominal candidate (χ_ca = 0, P = 1).
+
+    Speed factors in the given order, course offsets inside each (read-only arrays, shared between calls).
+    """
     return _grid(params.course_offsets_rad, params.speed_factors)
 
 
@@ -151,6 +153,19 @@ def _grid(course_offsets_rad: tuple[float, ...], speed_factors: tuple[float, ...
     offsets = np.tile(np.asarray(course_offsets_rad, float), len(speed_factors))
     factors = np.repeat(np.asarray(speed_factors, float), len(course_offsets_rad))
     return readonly(offsets), readonly(factors), int(np.flatnonzero((offsets == 0.0) & (factors == 1.0))[0])
+
+
+@lru_cache(maxsize=64)
+def _leaving(course_offsets_rad: tuple[float, ...], speed_factors: tuple[float, ...], keep: int) -> NDArray[np.bool_]:
+    """(k,) the candidates whose offsets differ from candidate ``keep``'s (read-only, cached: a pure function)."""
+    offsets, factors, _ = _grid(course_offsets_rad, speed_factors)
+    return readonly((offsets != offsets[keep]) | (factors != factors[keep]), bool)
+
+
+@lru_cache(maxsize=64)
+def _all(n: int) -> NDArray[np.bool_]:
+    """(n,) read-only True (cached)."""
+    return readonly(np.ones(n, dtype=bool), bool)
 
 
 @njit(cache=True)
@@ -203,6 +218,9 @@ class _Assessment:
     stage: NDArray[np.int64]
     """Rule 17 stage per assessed target (``encounter.stand_on_stage``), never going back from 17(a)(ii)/(b) once
     reached (``PlannerMemory.stand_on``)."""
+    cost_stage: NDArray[np.int64]
+    """The stage the costs are computed with first: 17(a)(i) lifted to none when the own ship acts anyway (a
+    give-way duty to an assessed target, or a stand-on target past 17(a)(i))."""
 
 
 @njit(cache=True)
@@ -226,14 +244,15 @@ def _assess_kernel(own_north_m: float, own_east_m: float, own_course_rad: float,
                    must_act_s: float) -> tuple[NDArray[np.int64], Array, Array, NDArray[np.bool_]]:
     """The rows of :class:`_Assessment` for every target (``held_situation`` −1: none held).
 
-    Returns the (2, n) situation and stage codes, the (6, n) geometry (``encounter._classify_kernel``), the
-    (2, n) contact distance and d_safe,i, and the (4, n) passed, assessed, kept-passed and held-in-play flags.
+    Returns the (3, n) situation, stage and costed stage codes, the (6, n) geometry
+    (``encounter._classify_kernel``), the (2, n) contact distance and d_safe,i, and the (4, n) passed, assessed,
+    kept-passed and held-in-play flags.
     """
     situation, geometry = enc._classify_kernel(own_north_m, own_east_m, own_course_rad, own_speed_mps, north_m, east_m,
                                                course_rad, speed_mps, moving_speed_mps, head_on_angle_rad,
                                                overtaking_angle_rad)
     n = north_m.shape[0]
-    codes = np.empty((2, n), dtype=np.int64)
+    codes = np.empty((3, n), dtype=np.int64)
     rings = np.empty((2, n))
     flags = np.empty((4, n), dtype=np.bool_)
     for i in range(n):
@@ -264,6 +283,16 @@ def _assess_kernel(own_north_m: float, own_east_m: float, own_course_rad: float,
         flags[0, i], flags[1, i] = passed, assessed
         flags[2, i] = near and risk and was_passed[i] and not new_risk
         flags[3, i] = was_in_play[i] and not passed
+    # Rule 17(a)(i) binds only while the own ship is stand-on to every target it answers: a give-way duty to
+    # another assessed target or a stand-on target past 17(a)(i) means it acts anyway (it still must not turn to
+    # port for a port-side vessel, Rule 17(c)); then every target's full hazard counts
+    acting = False
+    for i in range(n):
+        code = codes[0, i]
+        give_way = code == enc.HEAD_ON or code == enc.OVERTAKING or code == enc.CROSSING_GIVE_WAY
+        acting = acting or (flags[1, i] and give_way) or codes[1, i] > enc.STAND_ON_KEEP
+    for i in range(n):
+        codes[2, i] = enc.STAND_ON_NONE if acting and codes[1, i] == enc.STAND_ON_KEEP else codes[1, i]
     return codes, geometry, rings, flags
 
 
@@ -283,7 +312,7 @@ def _assess(observation: Observation, memory: PlannerMemory, params: SbmpcParams
     passed, in_play = set(memory.passed), set(memory.in_play)
 
     def f64(a: Array) -> Array:
-        return np.ascontiguousarray(a, dtype=np.float64).reshape(-1)
+        return np.ascontiguousarray(a, dtype=np.float64)
 
     codes, geometry, rings, flags = _assess_kernel(
         float(own.north_m), float(own.east_m), float(own.course_rad), float(own.speed_mps), float(own_vn),
@@ -300,7 +329,7 @@ def _assess(observation: Observation, memory: PlannerMemory, params: SbmpcParams
     costs.frozen(codes, geometry, rings, flags)
     rng, brg, rel, aspect, cpa, tcpa = geometry
     return _Assessment(Encounter(codes[0], rng, brg, rel, aspect, cpa, tcpa), rings[0], rings[1], flags[0], flags[1],
-                       flags[2], flags[3], codes[1])
+                       flags[2], flags[3], codes[1], codes[2])
 
 
 def _recent_change(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -> bool:
@@ -409,10 +438,10 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     # its speed); a maneuver already under way for another target is kept, not dropped towards the give-way vessel
     in_force_index = _find(offsets, factors, memory.course_offset_rad, memory.speed_factor)
     keep = nominal if in_force_index is None else in_force_index
-    maneuvering = readonly((offsets != offsets[keep]) | (factors != factors[keep]), bool)
+    maneuvering = _leaving(params.course_offsets_rad, params.speed_factors, keep)
     course_ref, leg_array = guide(own.route, own.north_m, own.east_m, own.leg_index)
     leg = int(leg_array)
-    everyone = readonly(np.ones(tg.count, dtype=bool), bool)
+    everyone = _all(tg.count)
 
     def predict(answered: NDArray[np.bool_], earlier: OwnPrediction | None = None) -> OwnPrediction:
         # the offset is held until the answered targets are passed along each candidate's prediction
@@ -423,14 +452,9 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
         return costs.measure(pred, tn, te, vn, ve, tg.course_rad, safe, contact, everyone, encounter, own.course_rad,
                              offsets, params, assessed, cost_stage, maneuvering, own.route.speed_mps)
 
-    # Rule 17(a)(i) binds only while the own ship is stand-on to every target it answers: a give-way duty to
-    # another assessed target, a stand-on target past 17(a)(i), or a hazard from another target that keeping
-    # course and speed runs into means it acts anyway (it still must not turn to port for a port-side vessel,
-    # Rule 17(c)); then every target's full hazard counts
-    sit = encounter.situation
-    give_way_duty = assessed & ((sit == enc.HEAD_ON) | (sit == enc.OVERTAKING) | (sit == enc.CROSSING_GIVE_WAY))
-    acting = bool(give_way_duty.any() or (stage > enc.STAND_ON_KEEP).any())
-    cost_stage = readonly(np.where(acting & (stage == enc.STAND_ON_KEEP), enc.STAND_ON_NONE, stage), np.int64)
+    # Rule 17(a)(i) binds only while the own ship is stand-on to every target it answers (_assess_kernel); a hazard
+    # from another target that keeping course and speed runs into means it acts anyway too (below)
+    cost_stage = assessment.cost_stage
     held_in_play = assessment.held_in_play
     pred = predict(assessed)
     tn, te = predict_targets(tg.north_m, tg.east_m, vn, ve, pred.time_s)
@@ -443,8 +467,9 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
         m = measured(cost_stage)
     # once the planner acts, it weighs every target's whole passing, the tail included
     in_play = assessed | held_in_play
-    judged, counted, kept_into = _judged(m, in_play, cost_stage == enc.STAND_ON_KEEP, keep)
-    if not acting and (cost_stage == enc.STAND_ON_KEEP).any() and (kept_into & (cost_stage != enc.STAND_ON_KEEP)).any():
+    keeping = cost_stage == enc.STAND_ON_KEEP  # none when the own ship acts anyway
+    judged, counted, kept_into = _judged(m, in_play, keeping, keep)
+    if keeping.any() and (kept_into & ~keeping).any():
         cost_stage = readonly(np.where(stage == enc.STAND_ON_KEEP, enc.STAND_ON_NONE, stage), np.int64)
         # the same predictions and CPAs judged again: only the violations and transitions change
         judged, counted, _ = _judged(costs.rejudge(m, encounter, contact, offsets, params, assessed, cost_stage,
@@ -453,31 +478,35 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     hazard_only = readonly(~assessed & counted, bool)
     # a hazard-only target on a collision course (straight-line CPA inside the Rule 7 ring d_close,i) that only the
     # time window keeps from assessment: a port turn towards it is judged (Rule 14(a), 17(c)); a clear passing is not
-    on_course = hazard_only & (encounter.cpa_m < safe + params.d_close_m - params.d_safe_m)
-    m = costs.with_port_turns_against(m, on_course, encounter.situation, encounter.relative_bearing_rad, offsets)
+    any_hazard_only = bool(hazard_only.any())
+    if any_hazard_only:
+        on_course = hazard_only & (encounter.cpa_m < safe + params.d_close_m - params.d_safe_m)
+        m = costs.with_port_turns_against(m, on_course, encounter.situation, encounter.relative_bearing_rad, offsets)
     recent = _recent_change(observation, memory, params)
-    active = bool(assessed.any() or hazard_only.any() or recent)
+    active = bool(assessed.any() or any_hazard_only or recent)
     memory_in = memory if active else NOMINAL_MEMORY
     in_force = active and (memory_in.course_offset_rad != 0.0 or memory_in.speed_factor != 1.0 or recent)
     switch = params.recent_switch_cost if recent else params.switch_cost
     terms, total = costs.cost_terms(m, encounter.situation, offsets, factors, params, memory_in.course_offset_rad,
                                     memory_in.speed_factor, switch if in_force else 0.0)
     chosen = _choose(total, offsets, factors)
-    held = tuple((tid, int(code)) for tid, code, a in zip(tg.ids, encounter.situation, assessed, strict=True)
-                 if a and code)
-    held_stages = tuple((tid, int(s)) for tid, s, a in zip(tg.ids, stage, assessed, strict=True)
+    ids, situations, stages = tg.ids, encounter.situation.tolist(), stage.tolist()
+    assessed_list, hazard_only_list, passed_now = assessed.tolist(), hazard_only.tolist(), assessment.passed.tolist()
+    held = tuple((tid, code) for tid, code, a in zip(ids, situations, assessed_list, strict=True) if a and code)
+    held_stages = tuple((tid, s) for tid, s, a in zip(ids, stages, assessed_list, strict=True)
                         if a and s > enc.STAND_ON_KEEP)
     # a change from the offsets in force, the return to the route at an inactive plan included (the hold time then
     # runs from the return, so a new maneuver does not follow it within hold_s unless collision-grade)
-    changed = offsets[chosen] != memory.course_offset_rad or factors[chosen] != memory.speed_factor
+    chosen_offset, chosen_factor = float(offsets[chosen]), float(factors[chosen])
+    changed = chosen_offset != memory.course_offset_rad or chosen_factor != memory.speed_factor
     # passed after being in play (or passed before and not assessed again); kept through an inactive plan
     was_in_play = set(memory.in_play) | set(dict(memory.situations))
-    passed = tuple(tid for tid, a, g in zip(tg.ids, assessed, assessment.passed, strict=True)
+    passed = tuple(tid for tid, a, g in zip(ids, assessed_list, passed_now, strict=True)
                    if not a and (tid in memory.passed or (g and tid in was_in_play)))
-    memory_out = PlannerMemory(float(offsets[chosen]), float(factors[chosen]), held, held_stages,
+    memory_out = PlannerMemory(chosen_offset, chosen_factor, held, held_stages,
                                observation.time_s if changed else memory_in.changed_at_s,
-                               tuple(tid for tid, a, h in zip(tg.ids, assessed, hazard_only, strict=True) if a or h),
-                               passed)
+                               tuple(tid for tid, a, h in zip(ids, assessed_list, hazard_only_list, strict=True)
+                                     if a or h), passed)
     return PlanResult(
         observation=observation, params=params, active=active, assessed=assessed, hazard_only=hazard_only,
         stand_on_stage=stage, costed_stand_on_stage=cost_stage,
