@@ -43,27 +43,6 @@ def _power(base: float, exponent: float) -> float:
 
 
 @njit(cache=True)
-def _power_each(values: Array, exponent: float) -> None:
-    """:func:`_power` of every value, in place; one loop per shortcut, each with its exponent fixed (vectorised)."""
-    if exponent == 2.0:
-        for j in range(values.shape[0]):
-            values[j] = _power(values[j], 2.0)
-    elif exponent == 0.5:
-        for j in range(values.shape[0]):
-            values[j] = _power(values[j], 0.5)
-    elif exponent == 1.0:
-        return
-    elif exponent == -1.0:
-        for j in range(values.shape[0]):
-            values[j] = _power(values[j], -1.0)
-    elif exponent == 0.0:
-        values[:] = 1.0
-    else:
-        for j in range(values.shape[0]):
-            values[j] = values[j] ** exponent
-
-
-@njit(cache=True)
 def cpa_and_hazard(own_north_m: Array, own_east_m: Array, own_vn_mps: Array, own_ve_mps: Array, time_s: Array,
                    targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
                    targets_course_rad: Array, own_course_rad: float, safe_distance_m: Array,
@@ -90,8 +69,6 @@ def cpa_and_hazard(own_north_m: Array, own_east_m: Array, own_vn_mps: Array, own
     last = n_j - 1
     d2 = np.empty(n_j)
     d2_bits = d2.view(np.int64)  # d² ≥ 0: its bit patterns order as the values do, and integer minima vectorise
-    cr = np.empty(n_j)  # C R at the samples (0 where outside d_safe,i), ≥ 0 too
-    cr_bits = cr.view(np.int64)
     half_q = 0.5 * q_exponent
     time_power = np.empty(n_j)  # t_j^p, the same for every candidate and target
     for j in range(n_j):
@@ -135,29 +112,15 @@ def cpa_and_hazard(own_north_m: Array, own_east_m: Array, own_vn_mps: Array, own
             out[2, k, i] = wrap_kernel(np.arctan2(-rel_e, -rel_n) - targets_course_rad[i])
             if not counted[i] or d2[best] > safe2:
                 continue
-            # C R over the samples after the first from the first to the last inside d_safe,i, in passes without
-            # branches (they vectorise): the ratio, its power, C R where inside; then the first sample of the largest
-            lo, hi = 1, last
-            while lo <= hi and d2[lo] > safe2:
-                lo += 1
-            while hi >= lo and d2[hi] > safe2:
-                hi -= 1
-            if lo > hi:
-                continue
-            for j in range(lo, hi + 1):
-                cr[j] = safe2 / (d2[j] if d2[j] >= 1.0 else 1.0)
-            _power_each(cr[lo:hi + 1], half_q)
-            tvn, tve = targets_vn_mps[i], targets_ve_mps[i]
-            for j in range(lo, hi + 1):
-                rvn, rve = own_vn[j] - tvn, own_ve[j] - tve
-                value = k_coll * max(rvn * rvn + rve * rve, floor2) * (cr[j] / time_power[j])
-                cr[j] = value if d2[j] <= safe2 else 0.0
-            top_bits = cr_bits[lo]
-            for j in range(lo, hi + 1):
-                top_bits = max(top_bits, cr_bits[j])
-            if top_bits > 0:
-                top_j = lo
-                while cr_bits[top_j] != top_bits:
-                    top_j += 1
-                out[3, k, i], out[4, k, i] = cr[top_j], time_s[top_j]
+            top, top_j = 0.0, 0
+            for j in range(1, n_j):
+                if d2[j] <= safe2:
+                    rvn, rve = own_vn[j] - targets_vn_mps[i], own_ve[j] - targets_ve_mps[i]
+                    ratio = safe2 / (d2[j] if d2[j] >= 1.0 else 1.0)
+                    rel2 = max(rvn * rvn + rve * rve, floor2)
+                    value = k_coll * rel2 * (_power(ratio, half_q) / time_power[j])
+                    if value > top:
+                        top, top_j = value, j
+            if top > 0.0:
+                out[3, k, i], out[4, k, i] = top, time_s[top_j]
     return out, side, ahead
