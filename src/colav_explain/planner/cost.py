@@ -306,6 +306,40 @@ def _pairwise_sum(values: Array) -> float:
 
 
 @njit(cache=True)
+def _weight(violation: int, situation: int, kappa: float, kappa_against: float) -> float:
+    """COLREG penalty of one violation code towards a target in ``situation`` (:func:`violation_weights`)."""
+    if violation == NO_VIOLATION:
+        return 0.0
+    against = violation == VIOLATION_STARBOARD_PASSING or (violation == VIOLATION_PORT_TURN
+                                                           and situation != enc.CROSSING_GIVE_WAY)
+    return kappa_against if against else kappa
+
+
+@njit(cache=True)
+def _weights_kernel(violation: NDArray[np.int64], situation: NDArray[np.int64], kappa: float,
+                    kappa_against: float) -> Array:
+    """(k, i) :func:`_weight` of every candidate's violation towards every target."""
+    n_cand, n_targets = violation.shape
+    out = np.empty((n_cand, n_targets))
+    for k in range(n_cand):
+        for i in range(n_targets):
+            out[k, i] = _weight(violation[k, i], situation[i], kappa, kappa_against)
+    return out
+
+
+def violation_weights(m: Measures, situation: NDArray[np.int64], params: SbmpcParams) -> Array:
+    """(k, i) COLREG penalty of each candidate's violation towards each target (0 when none).
+
+    ``kappa_against`` for a turn against the other vessel's expected action — in a head-on a port turn or a
+    starboard-to-starboard passing (Rule 14(a): each alters to starboard), a port turn of the stand-on vessel
+    for a vessel on her port side (Rule 17(c)) — since the other vessel's own action (to starboard) then closes
+    the two ships instead of opening them; κ for any other (crossing ahead, a port turn in a give-way crossing,
+    manoeuvring at 17(a)(i), standing on into a collision, which the collision term weighs anyway).
+    """
+    return _weights_kernel(m.violation, situation, params.kappa, params.kappa_against)
+
+
+@njit(cache=True)
 def _terms_kernel(hazard: Array, violation: NDArray[np.int64], transition: NDArray[np.int64],
                   situation: NDArray[np.int64], course_offsets_rad: Array, speed_factors: Array,
                   last_course_offset_rad: float, last_speed_factor: float, switch_cost: float, kappa: float,
@@ -322,10 +356,7 @@ def _terms_kernel(hazard: Array, violation: NDArray[np.int64], transition: NDArr
         for i in range(n_targets):
             collision = max(collision, hazard[k, i])
             transitions = transitions or transition[k, i] != NO_TRANSITION
-            v = violation[k, i]
-            against = v == VIOLATION_STARBOARD_PASSING or (v == VIOLATION_PORT_TURN
-                                                           and situation[i] != enc.CROSSING_GIVE_WAY)
-            weights[i] = 0.0 if v == NO_VIOLATION else (kappa_against if against else kappa)
+            weights[i] = _weight(violation[k, i], situation[i], kappa, kappa_against)
         out[0, k] = collision
         out[1, k] = _pairwise_sum(weights)
         out[2, k] = kappa_tc * (1.0 if transitions else 0.0)
@@ -354,14 +385,9 @@ def cost_terms(m: Measures, situation: NDArray[np.int64], course_offsets_rad: Ar
     """The seven terms (module docstring) as read-only (k,) arrays by name, and their total (one compiled call).
 
     - collision: the largest C·R over targets (``m.hazard``);
-    - colregs: the sum over targets of the weight of the rule broken towards each, summed (not the largest: in
-      a multi-vessel encounter where every alteration breaks some rule, a candidate that breaks the rule towards
-      one more vessel must still cost more). The weight is ``kappa_against`` for a turn against the other
-      vessel's expected action — in a head-on a port turn or a starboard-to-starboard passing (Rule 14(a): each
-      alters to starboard), a port turn of the stand-on vessel for a vessel on her port side (Rule 17(c)) —
-      since the other vessel's own action (to starboard) then closes the two ships instead of opening them; κ
-      for any other (crossing ahead, a port turn in a give-way crossing, manoeuvring at 17(a)(i), standing on
-      into a collision, which the collision term weighs anyway);
+    - colregs: the sum over targets of the weight of the rule broken towards each (:func:`violation_weights`),
+      summed, not the largest: in a multi-vessel encounter where every alteration breaks some rule, a candidate
+      that breaks the rule towards one more vessel must still cost more;
     - transition: κ_TC when the candidate triggers any Hagen-2018 transition (assessed targets);
     - speed_deviation K_P (1 − P); course_deviation K_χ χ_ca², K_χ for starboard or port offsets;
     - speed_change K_ΔP |P − P_last|, plus ``switch_cost`` when only the speed factor leaves the offsets in force;
