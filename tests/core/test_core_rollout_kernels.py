@@ -162,7 +162,7 @@ def test_rollout_is_deterministic_bit_for_bit():
 
     obs = bench_observation(4)
     own, tg = obs.own, obs.targets
-    offs, facs = candidate_grid(PARAMS)
+    offs, facs, _ = candidate_grid(PARAMS)
     vn, ve = tg.velocity()
     args = (own.north_m, own.east_m, own.course_rad, own.speed_mps, 0, own.route, own.model, offs, facs, tg.north_m,
             tg.east_m, vn, ve, np.full(tg.count, 150.0), PARAMS)
