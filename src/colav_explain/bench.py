@@ -6,7 +6,8 @@ colav-simulator's Python SB-MPC (``shared/reference/sbmpc.md`` §12): own ship a
 7 m/s; (a) one head-on target at (900, 0) m with velocity (−7, 0) m/s; (b) four targets; our horizon is 600
 samples (300 s at 0.5 s), ten times the reference's 60. A dense decision space (201 course offsets × 5 speed
 factors against 10 targets) shows what the compiled kernels make practical. The cold start runs fresh Python
-processes: the first plan with the compiled kernels cached (warm) and with an empty numba cache (a temporary
+processes (median, p10 and p90 over ``--cold-repeats`` of each): the first plan with the compiled kernels cached
+(warm, after untimed processes that fill the cache) and with an empty numba cache (a new temporary
 ``NUMBA_CACHE_DIR``, so every kernel compiles), and ``colav-explain run trial-1-head-on`` as from a shell.
 """
 
@@ -28,6 +29,7 @@ from typing import Any
 
 import numba
 import numpy
+from numba.core.dispatcher import Dispatcher
 
 from colav_explain.explain.api import explain_run
 from colav_explain.pipeline import run_scenario
@@ -52,16 +54,24 @@ import json, time
 w0, c0 = time.perf_counter(), time.process_time()
 import numba
 wn, cn = time.perf_counter(), time.process_time()
-from colav_explain.bench import bench_observation
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.sbmpc import NOMINAL_MEMORY, plan
 w1, c1 = time.perf_counter(), time.process_time()
-plan(bench_observation(1), NOMINAL_MEMORY, SbmpcParams())
+from colav_explain.bench import bench_observation, kernel_cache_use
+observation, params = bench_observation(1), SbmpcParams()
 w2, c2 = time.perf_counter(), time.process_time()
+plan(observation, NOMINAL_MEMORY, params)
+w3, c3 = time.perf_counter(), time.process_time()
+loaded, compiled = kernel_cache_use()
 print(json.dumps({"numba_import_wall_s": wn - w0, "numba_import_cpu_s": cn - c0, "import_wall_s": w1 - w0,
-                  "import_cpu_s": c1 - c0, "first_plan_wall_s": w2 - w1, "first_plan_cpu_s": c2 - c1}))
+                  "import_cpu_s": c1 - c0, "first_plan_wall_s": w3 - w2, "first_plan_cpu_s": c3 - c2,
+                  "kernels_loaded": loaded, "kernels_compiled": compiled}))
 """
-"""Run by a fresh interpreter: the time to import numba, then the planner (numba included), then its first plan."""
+"""Run by a fresh interpreter: the time to import numba, then the planner (numba included), then its first plan
+(the bench's own imports and the observation are set up outside the timed spans), and how many kernels that plan
+loaded from the on-disk cache or compiled."""
+_RUN_TRIAL_1 = ["-m", "colav_explain", "run", "trial-1-head-on"]
+"""``colav-explain run trial-1-head-on`` as a shell would start it."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -94,13 +104,21 @@ def bench_observation(n_targets: int) -> Observation:
     return Observation(0.0, own, ts)
 
 
-def _spread(values_s: list[float]) -> tuple[float, float, float]:
-    """(median, p10, p90) in milliseconds."""
-    ms = sorted(1000.0 * v for v in values_s)
+def _spread(values_s: list[float], scale: float = 1000.0) -> tuple[float, float, float]:
+    """(median, p10, p90), in milliseconds by default (``scale=1``: seconds)."""
+    ms = sorted(scale * v for v in values_s)
     if len(ms) == 1:
         return ms[0], ms[0], ms[0]
     deciles = statistics.quantiles(ms, n=10, method="inclusive")
     return statistics.median(ms), deciles[0], deciles[-1]
+
+
+def kernel_cache_use() -> tuple[int, int]:
+    """How many kernel signatures this process has so far loaded from numba's on-disk cache, and compiled."""
+    kernels = {id(v): v for name, module in list(sys.modules.items()) if name.startswith("colav_explain.")
+               for v in vars(module).values() if isinstance(v, Dispatcher)}
+    return (sum(sum(k.stats.cache_hits.values()) for k in kernels.values()),
+            sum(sum(k.stats.cache_misses.values()) for k in kernels.values()))
 
 
 def time_calls(name: str, fn: Callable[[], object], repeats: int, warmup: int = 3) -> Timing:
@@ -131,20 +149,35 @@ def _subprocess(args: list[str], cache_dir: str | None) -> tuple[float, float, s
     return wall, cpu, done.stdout
 
 
+def _figures(samples: list[dict[str, float]]) -> dict[str, Any]:
+    """Each timed figure of fresh processes as (median, p10, p90) in seconds; the kernel counts per process."""
+    out: dict[str, Any] = {"repeats": len(samples)}
+    for key in samples[0]:
+        values = [s[key] for s in samples]
+        out[key] = values if key.startswith("kernels_") else dict(
+            zip(("median", "p10", "p90"), _spread(values, scale=1.0), strict=True))
+    return out
+
+
 def cold_start(repeats: int) -> dict[str, Any]:
-    """Fresh processes: first plan with a warm and with an empty kernel cache; ``run trial-1-head-on`` (warm)."""
+    """Fresh processes, ``repeats`` of each: first plan (warm and empty kernel cache), ``run trial-1-head-on``.
+
+    Two untimed processes (a first plan and the run) fill the cache first, so that the warm figures load every
+    kernel even right after a source change; each empty-cache process gets its own new ``NUMBA_CACHE_DIR``.
+    The kernel counts of each process say which it was.
+    """
+    _subprocess(["-c", _FIRST_PLAN], None)
+    _subprocess(_RUN_TRIAL_1, None)
     out: dict[str, Any] = {}
     for label, empty in (("warm_cache", False), ("empty_cache", True)):
         samples = []
-        for _ in range(repeats if not empty else 1):
+        for _ in range(repeats):
             with tempfile.TemporaryDirectory(prefix="colav-numba-") as tmp:
                 wall, cpu, stdout = _subprocess(["-c", _FIRST_PLAN], tmp if empty else None)
             samples.append({"process_wall_s": wall, "process_cpu_s": cpu, **json.loads(stdout)})
-        out[label] = {key: statistics.median(s[key] for s in samples) for key in samples[0]} | {
-            "repeats": len(samples)}
-    runs = [_subprocess(["-m", "colav_explain", "run", "trial-1-head-on"], None)[:2] for _ in range(max(repeats, 1))]
-    out["run_trial_1"] = {"process_wall_s": statistics.median(r[0] for r in runs),
-                          "process_cpu_s": statistics.median(r[1] for r in runs), "repeats": len(runs)}
+        out[label] = _figures(samples)
+    runs = [_subprocess(_RUN_TRIAL_1, None)[:2] for _ in range(repeats)]
+    out["run_trial_1"] = _figures([{"process_wall_s": wall, "process_cpu_s": cpu} for wall, cpu in runs])
     return out
 
 
@@ -193,15 +226,25 @@ def format_report(report: dict[str, Any]) -> str:
                      f"wall {wall['median']:.3g} [{wall['p10']:.3g}, {wall['p90']:.3g}]  (n = {c['repeats']})")
     cold = report["cold_start"]
     if cold is not None:
-        lines.append("cold start of a fresh process, s: wall (CPU)")
+        lines.append("cold start of fresh processes, s: median [p10, p90] of wall time (CPU time median)")
         for label in ("warm_cache", "empty_cache"):
             x = cold[label]
-            lines.append(f"  {label.replace('_', ' ')}: import numba {x['numba_import_wall_s']:.2f} "
-                         f"({x['numba_import_cpu_s']:.2f}), import the planner with numba {x['import_wall_s']:.2f} "
-                         f"({x['import_cpu_s']:.2f}), first plan {x['first_plan_wall_s']:.3f} "
-                         f"({x['first_plan_cpu_s']:.3f}), whole process {x['process_wall_s']:.2f} "
-                         f"({x['process_cpu_s']:.2f})  (n = {x['repeats']})")
+            lines.append(f"  {label.replace('_', ' ')} (n = {x['repeats']}): first plan {_secs(x, 'first_plan')}; "
+                         f"import numba {_secs(x, 'numba_import')}, the planner with numba {_secs(x, 'import')}; "
+                         f"whole process {_secs(x, 'process')}; kernels per process loaded from the cache "
+                         f"{_counts(x['kernels_loaded'])}, compiled {_counts(x['kernels_compiled'])}")
         x = cold["run_trial_1"]
-        lines.append(f"  colav-explain run trial-1-head-on, whole process (warm cache): {x['process_wall_s']:.2f} "
-                     f"({x['process_cpu_s']:.2f})  (n = {x['repeats']})")
+        lines.append(f"  colav-explain run trial-1-head-on, whole process, warm cache (n = {x['repeats']}): "
+                     f"{_secs(x, 'process')}")
     return "\n".join(lines)
+
+
+def _secs(figures: dict[str, Any], name: str) -> str:
+    """``median [p10, p90] (CPU median)`` of one cold-start figure, in seconds."""
+    wall, cpu = figures[f"{name}_wall_s"], figures[f"{name}_cpu_s"]
+    return f"{wall['median']:.3f} [{wall['p10']:.3f}, {wall['p90']:.3f}] ({cpu['median']:.3f})"
+
+
+def _counts(values: list[int]) -> str:
+    """One count, or its range over the processes."""
+    return str(values[0]) if min(values) == max(values) else f"{min(values)}–{max(values)}"

@@ -62,12 +62,13 @@ def _cmd_list(_: argparse.Namespace) -> int:
 
 def _cmd_run(args: argparse.Namespace) -> int:
     from colav_explain.pipeline import run_scenario
-    from colav_explain.present.serialize import dumps, run_dict
     from colav_explain.scenario.library import load
     from colav_explain.summary import run_summary
 
     run = run_scenario(load(args.scenario))
     if args.json:
+        from colav_explain.present.serialize import dumps, run_dict
+
         _write(dumps(run_dict(run)), args.json)
     if args.json != "-":
         print(run_summary(run))

@@ -6,6 +6,7 @@ Shared by the run document (``present.serialize``) and the explanation document 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -95,15 +96,39 @@ def trajectory_indices(plan: PlanResult, step_s: float = TRAJECTORY_STEP_S) -> n
     return np.arange(0, plan.prediction.time_s.shape[0], stride)
 
 
+_TIE_MARGIN = 2.0 ** -40
+"""How near (relative to the scaled value) a half-integer counts as a possible tie for :func:`rounded`."""
+_EXACT_LIMIT = 2.0 ** 52
+"""Scaled values from here on are integers in float64 (and an integer beyond 2⁵³ is not exact)."""
 
 
-def rounded(values: np.ndarray, digits: int) -> list[float]:
-    """Array values as a list of floats rounded to ``digits``."""
-    return [round(float(v), digits) for v in values]
+def rounded(values: np.ndarray, digits: int) -> list[Any]:
+    """An array as (nested) lists of floats, each exactly ``round(float(v), digits)`` (0 ≤ digits ≤ 15), vectorised.
+
+    Python's ``round`` rounds the exact binary value half-to-even to ``digits`` decimals and returns the double
+    nearest that decimal m / 10^d. Here m = rint(v · 10^d): the product has one rounding error, below
+    |v · 10^d| · 2⁻⁵³, so it is the same m unless the product lies within that of a half-integer; then m / 10^d,
+    one correctly rounded division of two exact numbers, is that same nearest double. The few values near a
+    half-integer, beyond 2⁵², or not finite go through ``round`` itself.
+    """
+    v, scale = np.asarray(values, dtype=np.float64), float(10 ** digits)
+    with np.errstate(over="ignore", invalid="ignore"):
+        scaled = v * scale
+        out = np.rint(scaled) / scale
+        near_tie = np.abs(scaled - np.floor(scaled) - 0.5) <= _TIE_MARGIN * np.maximum(np.abs(scaled), 1.0)
+        flat_out, flat_v = out.reshape(-1), v.reshape(-1)
+        for i in np.flatnonzero(near_tie | ~(np.abs(scaled) < _EXACT_LIMIT)):
+            flat_out[i] = round(float(flat_v[i]), digits)
+    return out.tolist()
 
 
 def trajectory_dict(plan: PlanResult, k: int) -> dict[str, list[float]]:
     """Candidate ``k``'s predicted track every ``TRAJECTORY_STEP_S`` (positions to 0.1 m)."""
-    idx = trajectory_indices(plan)
-    pred = plan.prediction
-    return {"north_m": rounded(pred.north_m[k, idx], 1), "east_m": rounded(pred.east_m[k, idx], 1)}
+    return trajectory_dicts(plan, [k])[0]
+
+
+def trajectory_dicts(plan: PlanResult, ks: Sequence[int]) -> list[dict[str, list[float]]]:
+    """:func:`trajectory_dict` of each candidate in ``ks``, rounded in one pass."""
+    rows, pred = np.ix_(np.asarray(ks, dtype=np.intp), trajectory_indices(plan)), plan.prediction
+    north, east = rounded(pred.north_m[rows], 1), rounded(pred.east_m[rows], 1)
+    return [{"north_m": n, "east_m": e} for n, e in zip(north, east, strict=True)]

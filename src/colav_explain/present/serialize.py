@@ -18,7 +18,7 @@ from colav_explain.present.plan_json import (
     offset_deg,
     rounded,
     situation_dict,
-    trajectory_dict,
+    trajectory_dicts,
     trajectory_indices,
 )
 from colav_explain.scenario.geo import GeoFrame
@@ -46,6 +46,7 @@ def plan_dict(plan: PlanResult, with_trajectories: bool = True) -> dict[str, Any
                                       "east_m": rounded(plan.targets_east_m[i, idx], 1)}
                                      for i, tid in enumerate(plan.observation.targets.ids)]
     cands = []
+    trajectories = trajectory_dicts(plan, range(plan.n_candidates)) if with_trajectories else []
     for k in range(plan.n_candidates):
         c: dict[str, Any] = {
             "index": k, "course_offset_deg": offset_deg(float(plan.course_offsets_rad[k])),
@@ -53,7 +54,7 @@ def plan_dict(plan: PlanResult, with_trajectories: bool = True) -> dict[str, Any
             "total_cost": float(plan.total_cost[k]), "measures": candidate_measures(plan, k),
         }
         if with_trajectories:
-            c["trajectory"] = trajectory_dict(plan, k)
+            c["trajectory"] = trajectories[k]
         cands.append(c)
     out["candidates"] = cands
     return out
