@@ -10,7 +10,8 @@ import pytest
 SRC = Path(__file__).resolve().parents[1] / "src" / "colav_explain"
 BASE = {"errors", "units", "geometry"}
 LAYERS = ["scenario", "sim", "planner", "pipeline", "explain", "batch", "present", "cli"]
-MODULE_LAYER = {"pipeline": "pipeline", "metrics": "pipeline", "summary": "pipeline", "seamanship": "pipeline",
+MODULE_LAYER = {"pipeline": "pipeline", "run_setup": "pipeline", "metrics": "pipeline", "summary": "pipeline",
+                "seamanship": "pipeline",
                 "bench": "cli", "cli": "cli", "__main__": "cli", "__init__": "cli"}
 PRESENTATION_LIBS = {"fastapi", "starlette", "uvicorn", "PIL", "matplotlib", "playwright"}
 

@@ -9,7 +9,7 @@ from typing import Any
 import yaml
 
 from colav_explain.errors import ScenarioError
-from colav_explain.pipeline import build_params
+from colav_explain.run_setup import build_params
 from colav_explain.scenario import limits
 from colav_explain.scenario.io import parse_scenario
 from colav_explain.scenario.library import library_dir

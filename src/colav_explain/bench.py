@@ -38,7 +38,7 @@ from colav_explain.planner.sbmpc import NOMINAL_MEMORY, plan
 from colav_explain.scenario.library import load
 from colav_explain.sim.guidance import RouteGeometry
 from colav_explain.sim.state import Observation, OwnShipState, TargetStates
-from colav_explain.sim.vessel_models import TELEMETRON
+from colav_explain.sim.vessels import TELEMETRON
 
 _CASE_A = [(900.0, 0.0, -7.0, 0.0)]
 _CASE_B = [(900.0, 20.0, -6.0, 0.0), (500.0, 500.0, 0.0, -6.0), (300.0, -10.0, 2.0, 0.0), (600.0, -600.0, 0.0, 6.0)]

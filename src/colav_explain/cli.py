@@ -37,7 +37,7 @@ def _write(text: str, out: str) -> None:
 
 def _cmd_validate(args: argparse.Namespace) -> int:
     from colav_explain.errors import ScenarioError
-    from colav_explain.pipeline import build_params
+    from colav_explain.run_setup import build_params
     from colav_explain.scenario.io import load_scenario_file
 
     bad = 0
@@ -203,7 +203,7 @@ def _picture_options(args: argparse.Namespace) -> PictureOptions:
 def _finish_import(document: dict[str, object], out: str, read: str, skipped: dict[str, int],
                    notes: list[str]) -> int:
     """Validate the imported document as a scenario file named ``out``, write it and report what was left out."""
-    from colav_explain.pipeline import build_params
+    from colav_explain.run_setup import build_params
     from colav_explain.scenario.io import dump_document, parse_scenario
 
     scenario = parse_scenario(document, out)

@@ -10,7 +10,7 @@ import pytest
 from colav_explain.planner import cost as costs
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.sbmpc import NOMINAL_MEMORY, PlannerMemory, plan
-from colav_explain.sim.vessel_models import TELEMETRON
+from colav_explain.sim.vessels import TELEMETRON
 
 PARAMS = SbmpcParams()
 HAZARD_TERMS = ("collision", "colregs", "transition")

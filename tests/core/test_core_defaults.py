@@ -7,10 +7,10 @@ from dataclasses import replace
 
 import pytest
 
-from colav_explain.pipeline import build_params
 from colav_explain.planner.defaults import params_for, turn_time_s
 from colav_explain.planner.params import SbmpcParams
-from colav_explain.sim.vessel_models import FERRY, TELEMETRON
+from colav_explain.run_setup import build_params
+from colav_explain.sim.vessels import FERRY, TELEMETRON
 
 
 def test_turn_time_is_the_rate_limited_quarter_turn_plus_the_time_constant():

@@ -21,7 +21,7 @@ from bounded import assert_bounded, run_cli
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from colav_explain.pipeline import build_params, run_size
+from colav_explain.run_setup import build_params, run_size
 from colav_explain.scenario import limits
 from colav_explain.scenario.io import parse_scenario
 from colav_explain.scenario.library import library_dir

@@ -153,7 +153,7 @@ def test_a_rollout_repeated_for_more_targets_is_the_full_rollout_bit_for_bit(see
     # the first seeds, on a 120 s horizon, are such geometries, the last two release more); the truth is the
     # rollout of every candidate with the larger set of answered targets
     from colav_explain.sim.guidance import RouteGeometry
-    from colav_explain.sim.vessel_models import TELEMETRON
+    from colav_explain.sim.vessels import TELEMETRON
 
     rng = np.random.default_rng(seed)
     route = RouteGeometry.from_waypoints(((0.0, 0.0), (4000.0, float(rng.uniform(-2000, 2000))), (9000.0, 0.0)),

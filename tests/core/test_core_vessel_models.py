@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from colav_explain.errors import ScenarioError
-from colav_explain.sim.vessel_models import FERRY, MODELS, TELEMETRON, get_model, rates, rk4_step
+from colav_explain.sim.vessel_models import rates, rk4_step
+from colav_explain.sim.vessels import FERRY, MODELS, TELEMETRON, get_model
 
 MODEL_LIST = [TELEMETRON, FERRY]
 

@@ -20,7 +20,7 @@ from colav_explain.present import words as voc
 from colav_explain.present.explanation_json import explanation_dict
 from colav_explain.sim.guidance import RouteGeometry
 from colav_explain.sim.state import Observation, OwnShipState, TargetStates
-from colav_explain.sim.vessel_models import TELEMETRON
+from colav_explain.sim.vessels import TELEMETRON
 
 target = st.tuples(st.floats(300.0, 1400.0), st.floats(-math.pi, math.pi), st.floats(-math.pi, math.pi),
                    st.floats(0.0, 10.0))

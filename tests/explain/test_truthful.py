@@ -25,7 +25,7 @@ from colav_explain.present.explanation_json import explanation_dict
 from colav_explain.scenario.model import OwnShipSpec, Route, Scenario, TargetSpec
 from colav_explain.sim.guidance import RouteGeometry
 from colav_explain.sim.state import Observation, OwnShipState, TargetStates
-from colav_explain.sim.vessel_models import TELEMETRON
+from colav_explain.sim.vessels import TELEMETRON
 
 SETTINGS = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 PARAMS = SbmpcParams(horizon_s=200.0, sample_step_s=1.0)

@@ -16,11 +16,12 @@ import numpy as np
 
 from colav_explain.batch.scores import DEFAULT_SCORE_PARAMS, ScoreParams, score_encounter
 from colav_explain.explain.api import explain
-from colav_explain.pipeline import LoopState, build_params, initial_state, simulate
+from colav_explain.pipeline import LoopState, initial_state, simulate
 from colav_explain.planner import encounter as enc
 from colav_explain.planner.encounter import classify
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.sbmpc import PlanResult
+from colav_explain.run_setup import build_params
 from colav_explain.scenario.generate import generate
 from colav_explain.scenario.io import parse_scenario
 from colav_explain.scenario.model import Scenario

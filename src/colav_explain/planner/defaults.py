@@ -26,7 +26,7 @@ import math
 
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.scenario import limits as lim
-from colav_explain.sim.vessel_models import VesselModel
+from colav_explain.sim.vessels import VesselModel
 
 N_SAMPLES = 600
 """Cost samples over the horizon (the sample step is horizon / 600)."""

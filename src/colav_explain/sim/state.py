@@ -9,7 +9,7 @@ from numpy.typing import NDArray
 
 from colav_explain.geometry import velocity
 from colav_explain.sim.guidance import RouteGeometry
-from colav_explain.sim.vessel_models import VesselModel
+from colav_explain.sim.vessels import VesselModel
 
 Array = NDArray[np.float64]
 

@@ -15,7 +15,8 @@ from colav_explain.scenario.model import Scenario, TargetSpec
 from colav_explain.sim import target_motion
 from colav_explain.sim.guidance import RouteGeometry, guide, guide_kernel, update_leg
 from colav_explain.sim.state import Observation, OwnShipState, TargetStates, readonly
-from colav_explain.sim.vessel_models import get_model, model_constants, rk4_kernel
+from colav_explain.sim.vessel_models import rk4_kernel
+from colav_explain.sim.vessels import get_model, model_constants
 
 
 @dataclass(frozen=True, slots=True)

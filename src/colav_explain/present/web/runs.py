@@ -15,10 +15,11 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from colav_explain.errors import Problem, ScenarioError
-from colav_explain.pipeline import RunRecord, build_params, run_scenario
+from colav_explain.pipeline import RunRecord, run_scenario
 from colav_explain.present.serialize import dumps, run_dict
 from colav_explain.present.web.store import ConflictError, NotFoundError, Store
 from colav_explain.present.web.workers import WorkerPool
+from colav_explain.run_setup import build_params
 from colav_explain.scenario.io import load_scenario_file, parse_scenario_text
 from colav_explain.scenario.model import Scenario
 
