@@ -125,10 +125,14 @@ def observation_of() -> Callable[..., Observation]:
 
 @pytest.fixture(scope="session")
 def cli() -> Callable[..., subprocess.CompletedProcess[str]]:
-    """Run the real ``colav-explain`` command in a subprocess (``python -m colav_explain``)."""
+    """Run the real ``colav-explain`` command in a subprocess (``python -m colav_explain``).
+
+    As a shell runs it: with Python's bytecode cache even where ``PYTHONDONTWRITEBYTECODE`` is set, so that each
+    command does not compile every module of the package from source again (~0.3 s of CPU).
+    """
 
     def run(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
-        env = {k: v for k, v in os.environ.items() if k != "COLAV_EXPLAIN_DEBUG"}
+        env = {k: v for k, v in os.environ.items() if k not in ("COLAV_EXPLAIN_DEBUG", "PYTHONDONTWRITEBYTECODE")}
         return subprocess.run([sys.executable, "-m", "colav_explain", *args], capture_output=True, text=True,
                               cwd=cwd or REPO, env=env, timeout=120, check=False)
 

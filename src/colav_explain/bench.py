@@ -136,8 +136,12 @@ def time_calls(name: str, fn: Callable[[], object], repeats: int, warmup: int = 
 
 
 def _subprocess(args: list[str], cache_dir: str | None) -> tuple[float, float, str]:
-    """Run a fresh interpreter with this package on its path; its wall and CPU time (s) and standard output."""
-    env = dict(os.environ)
+    """Run a fresh interpreter with this package on its path; its wall and CPU time (s) and standard output.
+
+    As a shell starts it: Python's bytecode cache on even where ``PYTHONDONTWRITEBYTECODE`` is set here (with it,
+    every process would compile each of the package's modules from source again, ~0.3 s).
+    """
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     package_root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     env["PYTHONPATH"] = os.pathsep.join(p for p in (package_root, env.get("PYTHONPATH")) if p)
     if cache_dir is not None:

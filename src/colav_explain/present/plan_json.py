@@ -54,35 +54,48 @@ def situation_dict(plan: PlanResult, i: int) -> dict[str, Any]:
 
 def candidate_measures(plan: PlanResult, k: int) -> dict[str, Any]:
     """The semantic measures of candidate ``k`` (navigator units)."""
-    m = plan.measures
+    return candidates_measures(plan, [k])[0]
+
+
+def candidates_measures(plan: PlanResult, ks: Sequence[int]) -> list[dict[str, Any]]:
+    """:func:`candidate_measures` of each candidate in ``ks``, the per-target figures rounded in one pass."""
+    m, rows = plan.measures, np.asarray(ks, dtype=np.intp)
     ids = plan.observation.targets.ids
-    offset, factor = float(plan.course_offsets_rad[k]), float(plan.speed_factors[k])
-    hazards = m.hazard[k]
-    decisive = int(np.argmax(hazards)) if hazards.size and hazards.max() > 0 else None
-    return {
-        "course_offset_deg": offset_deg(offset),
-        "speed_factor": factor,
-        "speed_offset_mps": round((factor - 1.0) * plan.speed_ref_mps, 6),
-        "course_change_deg": offset_deg(offset - plan.memory_in.course_offset_rad),
-        "speed_factor_change": round(factor - plan.memory_in.speed_factor, 6),
-        "speed_change_mps": round((factor - plan.memory_in.speed_factor) * plan.speed_ref_mps, 6),
-        "return_time_s": json_float(float(plan.prediction.return_time_s[k])),
-        "collision_target": ids[decisive] if decisive is not None else None,
-        "collision_time_s": json_float(float(m.hazard_time_s[k, decisive])) if decisive is not None else None,
-        "targets": [{
-            "id": ids[i],
-            "cpa_m": round(float(m.cpa_m[k, i]), 1),
-            "tcpa_s": round(float(m.tcpa_s[k, i]), 1),
-            "passes": "starboard" if m.side_at_cpa[k, i] > 0 else "port",
-            "crosses_ahead": bool(m.crosses_ahead[k, i]),
-            "situation": enc.SITUATIONS[int(plan.encounter.situation[i])],
-            "rule": enc.RULES[int(plan.encounter.situation[i])] or None,
-            "violates": bool(m.violation[k, i] != costs.NO_VIOLATION),
-            "violation": costs.VIOLATIONS[int(m.violation[k, i])] if m.violation[k, i] else None,
-            "transition": costs.TRANSITIONS[int(m.transition[k, i])] if m.transition[k, i] else None,
-            "hazard": float(m.hazard[k, i]),
-        } for i in range(len(ids))],
-    }
+    codes = [int(c) for c in plan.encounter.situation]
+    situations, rules = [enc.SITUATIONS[c] for c in codes], [enc.RULES[c] or None for c in codes]
+    cpa, tcpa = rounded(m.cpa_m[rows], 1), rounded(m.tcpa_s[rows], 1)
+    starboard, ahead = (m.side_at_cpa[rows] > 0).tolist(), m.crosses_ahead[rows].tolist()
+    violation, transition, hazard = m.violation[rows].tolist(), m.transition[rows].tolist(), m.hazard[rows].tolist()
+    out = []
+    for row, k in enumerate(ks):
+        offset, factor = float(plan.course_offsets_rad[k]), float(plan.speed_factors[k])
+        hazards = hazard[row]
+        decisive = hazards.index(max(hazards)) if hazards and max(hazards) > 0 else None
+        out.append({
+            "course_offset_deg": offset_deg(offset),
+            "speed_factor": factor,
+            "speed_offset_mps": round((factor - 1.0) * plan.speed_ref_mps, 6),
+            "course_change_deg": offset_deg(offset - plan.memory_in.course_offset_rad),
+            "speed_factor_change": round(factor - plan.memory_in.speed_factor, 6),
+            "speed_change_mps": round((factor - plan.memory_in.speed_factor) * plan.speed_ref_mps, 6),
+            "return_time_s": json_float(float(plan.prediction.return_time_s[k])),
+            "collision_target": ids[decisive] if decisive is not None else None,
+            "collision_time_s": json_float(float(m.hazard_time_s[k, decisive])) if decisive is not None else None,
+            "targets": [{
+                "id": ids[i],
+                "cpa_m": cpa[row][i],
+                "tcpa_s": tcpa[row][i],
+                "passes": "starboard" if starboard[row][i] else "port",
+                "crosses_ahead": ahead[row][i],
+                "situation": situations[i],
+                "rule": rules[i],
+                "violates": violation[row][i] != costs.NO_VIOLATION,
+                "violation": costs.VIOLATIONS[violation[row][i]] if violation[row][i] else None,
+                "transition": costs.TRANSITIONS[transition[row][i]] if transition[row][i] else None,
+                "hazard": hazards[i],
+            } for i in range(len(ids))],
+        })
+    return out
 
 
 def candidate_costs(plan: PlanResult, k: int) -> dict[str, float]:

@@ -14,7 +14,7 @@ from colav_explain.pipeline import RunRecord
 from colav_explain.planner.sbmpc import PlanResult
 from colav_explain.present.plan_json import (
     candidate_costs,
-    candidate_measures,
+    candidates_measures,
     offset_deg,
     rounded,
     situation_dict,
@@ -46,12 +46,13 @@ def plan_dict(plan: PlanResult, with_trajectories: bool = True) -> dict[str, Any
                                       "east_m": rounded(plan.targets_east_m[i, idx], 1)}
                                      for i, tid in enumerate(plan.observation.targets.ids)]
     cands = []
+    measures = candidates_measures(plan, range(plan.n_candidates))
     trajectories = trajectory_dicts(plan, range(plan.n_candidates)) if with_trajectories else []
     for k in range(plan.n_candidates):
         c: dict[str, Any] = {
             "index": k, "course_offset_deg": offset_deg(float(plan.course_offsets_rad[k])),
             "speed_factor": float(plan.speed_factors[k]), "costs": candidate_costs(plan, k),
-            "total_cost": float(plan.total_cost[k]), "measures": candidate_measures(plan, k),
+            "total_cost": float(plan.total_cost[k]), "measures": measures[k],
         }
         if with_trajectories:
             c["trajectory"] = trajectories[k]
