@@ -37,7 +37,7 @@ def _write(text: str, out: str) -> None:
 
 def _cmd_validate(args: argparse.Namespace) -> int:
     from colav_explain.errors import ScenarioError
-    from colav_explain.pipeline import build_params
+    from colav_explain.run_setup import build_params
     from colav_explain.scenario.io import load_scenario_file
 
     bad = 0
@@ -62,12 +62,13 @@ def _cmd_list(_: argparse.Namespace) -> int:
 
 def _cmd_run(args: argparse.Namespace) -> int:
     from colav_explain.pipeline import run_scenario
-    from colav_explain.present.serialize import dumps, run_dict
     from colav_explain.scenario.library import load
     from colav_explain.summary import run_summary
 
     run = run_scenario(load(args.scenario))
     if args.json:
+        from colav_explain.present.serialize import dumps, run_dict
+
         _write(dumps(run_dict(run)), args.json)
     if args.json != "-":
         print(run_summary(run))
@@ -202,7 +203,7 @@ def _picture_options(args: argparse.Namespace) -> PictureOptions:
 def _finish_import(document: dict[str, object], out: str, read: str, skipped: dict[str, int],
                    notes: list[str]) -> int:
     """Validate the imported document as a scenario file named ``out``, write it and report what was left out."""
-    from colav_explain.pipeline import build_params
+    from colav_explain.run_setup import build_params
     from colav_explain.scenario.io import dump_document, parse_scenario
 
     scenario = parse_scenario(document, out)

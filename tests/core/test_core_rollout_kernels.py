@@ -21,17 +21,15 @@ from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.prediction import node_count, predict_own
 from colav_explain.sim.guidance import RouteGeometry, guide_kernel, los_direction_kernel, los_kernel
 from colav_explain.sim.vessel_models import (
-    FERRY,
     SMALL_TURN_RAD,
-    TELEMETRON,
     _wrap_once,
-    model_constants,
     rk4_kernel,
     rk4_turning,
     small_turns,
     turn_kernel,
     wrap_kernel,
 )
+from colav_explain.sim.vessels import FERRY, TELEMETRON, model_constants
 from colav_explain.units import wrap_to_pi
 
 ROTATION_TOL = 4.5e-16

@@ -6,6 +6,7 @@ Shared by the run document (``present.serialize``) and the explanation document 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
@@ -54,35 +55,48 @@ def situation_dict(plan: PlanResult, i: int) -> dict[str, Any]:
 
 def candidate_measures(plan: PlanResult, k: int) -> dict[str, Any]:
     """The semantic measures of candidate ``k`` (navigator units)."""
-    m = plan.measures
+    return candidates_measures(plan, [k])[0]
+
+
+def candidates_measures(plan: PlanResult, ks: Sequence[int]) -> list[dict[str, Any]]:
+    """:func:`candidate_measures` of each candidate in ``ks``, the per-target figures rounded in one pass."""
+    m, rows = plan.measures, np.asarray(ks, dtype=np.intp)
     ids = plan.observation.targets.ids
-    offset, factor = float(plan.course_offsets_rad[k]), float(plan.speed_factors[k])
-    hazards = m.hazard[k]
-    decisive = int(np.argmax(hazards)) if hazards.size and hazards.max() > 0 else None
-    return {
-        "course_offset_deg": offset_deg(offset),
-        "speed_factor": factor,
-        "speed_offset_mps": round((factor - 1.0) * plan.speed_ref_mps, 6),
-        "course_change_deg": offset_deg(offset - plan.memory_in.course_offset_rad),
-        "speed_factor_change": round(factor - plan.memory_in.speed_factor, 6),
-        "speed_change_mps": round((factor - plan.memory_in.speed_factor) * plan.speed_ref_mps, 6),
-        "return_time_s": json_float(float(plan.prediction.return_time_s[k])),
-        "collision_target": ids[decisive] if decisive is not None else None,
-        "collision_time_s": json_float(float(m.hazard_time_s[k, decisive])) if decisive is not None else None,
-        "targets": [{
-            "id": ids[i],
-            "cpa_m": round(float(m.cpa_m[k, i]), 1),
-            "tcpa_s": round(float(m.tcpa_s[k, i]), 1),
-            "passes": "starboard" if m.side_at_cpa[k, i] > 0 else "port",
-            "crosses_ahead": bool(m.crosses_ahead[k, i]),
-            "situation": enc.SITUATIONS[int(plan.encounter.situation[i])],
-            "rule": enc.RULES[int(plan.encounter.situation[i])] or None,
-            "violates": bool(m.violation[k, i] != costs.NO_VIOLATION),
-            "violation": costs.VIOLATIONS[int(m.violation[k, i])] if m.violation[k, i] else None,
-            "transition": costs.TRANSITIONS[int(m.transition[k, i])] if m.transition[k, i] else None,
-            "hazard": float(m.hazard[k, i]),
-        } for i in range(len(ids))],
-    }
+    codes = [int(c) for c in plan.encounter.situation]
+    situations, rules = [enc.SITUATIONS[c] for c in codes], [enc.RULES[c] or None for c in codes]
+    cpa, tcpa = rounded(m.cpa_m[rows], 1), rounded(m.tcpa_s[rows], 1)
+    starboard, ahead = (m.side_at_cpa[rows] > 0).tolist(), m.crosses_ahead[rows].tolist()
+    violation, transition, hazard = m.violation[rows].tolist(), m.transition[rows].tolist(), m.hazard[rows].tolist()
+    out = []
+    for row, k in enumerate(ks):
+        offset, factor = float(plan.course_offsets_rad[k]), float(plan.speed_factors[k])
+        hazards = hazard[row]
+        decisive = hazards.index(max(hazards)) if hazards and max(hazards) > 0 else None
+        out.append({
+            "course_offset_deg": offset_deg(offset),
+            "speed_factor": factor,
+            "speed_offset_mps": round((factor - 1.0) * plan.speed_ref_mps, 6),
+            "course_change_deg": offset_deg(offset - plan.memory_in.course_offset_rad),
+            "speed_factor_change": round(factor - plan.memory_in.speed_factor, 6),
+            "speed_change_mps": round((factor - plan.memory_in.speed_factor) * plan.speed_ref_mps, 6),
+            "return_time_s": json_float(float(plan.prediction.return_time_s[k])),
+            "collision_target": ids[decisive] if decisive is not None else None,
+            "collision_time_s": json_float(float(m.hazard_time_s[k, decisive])) if decisive is not None else None,
+            "targets": [{
+                "id": ids[i],
+                "cpa_m": cpa[row][i],
+                "tcpa_s": tcpa[row][i],
+                "passes": "starboard" if starboard[row][i] else "port",
+                "crosses_ahead": ahead[row][i],
+                "situation": situations[i],
+                "rule": rules[i],
+                "violates": violation[row][i] != costs.NO_VIOLATION,
+                "violation": costs.VIOLATIONS[violation[row][i]] if violation[row][i] else None,
+                "transition": costs.TRANSITIONS[transition[row][i]] if transition[row][i] else None,
+                "hazard": hazards[i],
+            } for i in range(len(ids))],
+        })
+    return out
 
 
 def candidate_costs(plan: PlanResult, k: int) -> dict[str, float]:
@@ -96,15 +110,39 @@ def trajectory_indices(plan: PlanResult, step_s: float = TRAJECTORY_STEP_S) -> n
     return np.arange(0, plan.prediction.time_s.shape[0], stride)
 
 
+_TIE_MARGIN = 2.0 ** -40
+"""How near (relative to the scaled value) a half-integer counts as a possible tie for :func:`rounded`."""
+_EXACT_LIMIT = 2.0 ** 52
+"""Scaled values from here on are integers in float64 (and an integer beyond 2⁵³ is not exact)."""
 
 
-def rounded(values: np.ndarray, digits: int) -> list[float]:
-    """Array values as a list of floats rounded to ``digits``."""
-    return [round(float(v), digits) for v in values]
+def rounded(values: np.ndarray, digits: int) -> list[Any]:
+    """An array as (nested) lists of floats, each exactly ``round(float(v), digits)`` (0 ≤ digits ≤ 15), vectorised.
+
+    Python's ``round`` rounds the exact binary value half-to-even to ``digits`` decimals and returns the double
+    nearest that decimal m / 10^d. Here m = rint(v · 10^d): the product has one rounding error, below
+    |v · 10^d| · 2⁻⁵³, so it is the same m unless the product lies within that of a half-integer; then m / 10^d,
+    one correctly rounded division of two exact numbers, is that same nearest double. The few values near a
+    half-integer, beyond 2⁵², or not finite go through ``round`` itself.
+    """
+    v, scale = np.asarray(values, dtype=np.float64), float(10 ** digits)
+    with np.errstate(over="ignore", invalid="ignore"):
+        scaled = v * scale
+        out = np.rint(scaled) / scale
+        near_tie = np.abs(scaled - np.floor(scaled) - 0.5) <= _TIE_MARGIN * np.maximum(np.abs(scaled), 1.0)
+        flat_out, flat_v = out.reshape(-1), v.reshape(-1)
+        for i in np.flatnonzero(near_tie | ~(np.abs(scaled) < _EXACT_LIMIT)):
+            flat_out[i] = round(float(flat_v[i]), digits)
+    return out.tolist()
 
 
 def trajectory_dict(plan: PlanResult, k: int) -> dict[str, list[float]]:
     """Candidate ``k``'s predicted track every ``TRAJECTORY_STEP_S`` (positions to 0.1 m)."""
-    idx = trajectory_indices(plan)
-    pred = plan.prediction
-    return {"north_m": rounded(pred.north_m[k, idx], 1), "east_m": rounded(pred.east_m[k, idx], 1)}
+    return trajectory_dicts(plan, [k])[0]
+
+
+def trajectory_dicts(plan: PlanResult, ks: Sequence[int]) -> list[dict[str, list[float]]]:
+    """:func:`trajectory_dict` of each candidate in ``ks``, rounded in one pass."""
+    rows, pred = np.ix_(np.asarray(ks, dtype=np.intp), trajectory_indices(plan)), plan.prediction
+    north, east = rounded(pred.north_m[rows], 1), rounded(pred.east_m[rows], 1)
+    return [{"north_m": n, "east_m": e} for n, e in zip(north, east, strict=True)]
