@@ -222,6 +222,22 @@ def with_port_turns_against(m: Measures, seen: NDArray[np.bool_], situation: NDA
     return replace(m, violation=violation)
 
 
+def without_side_switches_far_astern(m: Measures, far: NDArray[np.bool_], situation: NDArray[np.int64]) -> Measures:
+    """Being overtaken, "switching sides" counts only while the overtaker is within the Rule 7 ring d_close,i.
+
+    ``far`` (n_targets,) marks the targets outside d_close,i now. Hagen et al. 2018 (the Autosea SB-MPC) enter the
+    being-overtaken state, and with it this transition, only for an obstacle within d_close: an alteration across
+    the track of a vessel still far astern does not embarrass it (Rule 13 leaves it the whole room to keep out of
+    the way); across its bow once it is close, it does.
+    """
+    lifted = (far & (situation == enc.OVERTAKEN))[None, :] & (m.transition == TRANSITION_SIDE_SWITCH)
+    if not lifted.any():
+        return m
+    transition = np.where(lifted, NO_TRANSITION, m.transition)
+    transition.setflags(write=False)
+    return replace(m, transition=transition)
+
+
 def collision_cost(m: Measures) -> Array:
     """f_DO: the largest C·R over targets and samples."""
     return m.hazard.max(axis=1, initial=0.0)

@@ -56,6 +56,9 @@ class PlannerMemory:
     overtaking it. Its hazard still counts in the collision term like any other target's."""
 
 
+SLOWED = 0.9
+"""Below this fraction of its route speed the own ship has slowed down (the vessel models keep speed in a turn)."""
+
 NOMINAL_MEMORY = PlannerMemory()
 """The memory of a planner that has not manoeuvred (follows the autopilot)."""
 
@@ -276,10 +279,33 @@ def _encounter(observation: Observation, a: _Assessment, memory: PlannerMemory,
     return encounter, readonly(candidate & (encounter.situation != enc.NONE), bool), readonly(kept_passed, bool)
 
 
-def _held_in_play(observation: Observation, a: _Assessment, memory: PlannerMemory) -> NDArray[np.bool_]:
-    """Targets in play at the last plan and not yet passed (``PlannerMemory.in_play``)."""
+def _passed_and_clear(observation: Observation, a: _Assessment, params: SbmpcParams) -> NDArray[np.bool_]:
+    """Passed (range opening beyond d_safe,i) and clear; when the own ship has slowed, also at its route speed.
+
+    Below ``SLOWED`` of the route speed, the straight-line track of the own ship from here on the autopilot's course
+    at U_ref must not bring the target inside d_safe,i within ``risk_time_s`` (the return test of the prediction,
+    item 10 of docs/planner.md): a slower vessel ahead whose range opens only because the own ship has stopped is
+    not passed (Rule 13(d): "finally past and clear").
+    """
+    own, tg = observation.own, observation.targets
+    if not a.passed.any() or own.speed_mps >= SLOWED * own.route.speed_mps:
+        return a.passed
+    course_ref, _ = guide(own.route, own.north_m, own.east_m, own.leg_index)
+    vn, ve = tg.velocity()
+    wn = vn - own.route.speed_mps * math.cos(float(course_ref))
+    we = ve - own.route.speed_mps * math.sin(float(course_ref))
+    pn, pe = tg.north_m - own.north_m, tg.east_m - own.east_m
+    w2 = wn * wn + we * we
+    t = np.clip(-(pn * wn + pe * we) / np.maximum(w2, 1e-12), 0.0, params.risk_time_s)
+    clear = np.hypot(pn + wn * t, pe + we * t) > a.safe_m
+    return readonly(a.passed & clear, bool)
+
+
+def _held_in_play(observation: Observation, a: _Assessment, memory: PlannerMemory,
+                  passed: NDArray[np.bool_]) -> NDArray[np.bool_]:
+    """Targets in play at the last plan and not yet passed and clear (``PlannerMemory.in_play``)."""
     held = set(memory.in_play)
-    return readonly(np.array([tid in held for tid in observation.targets.ids], dtype=bool) & ~a.passed, bool)
+    return readonly(np.array([tid in held for tid in observation.targets.ids], dtype=bool) & ~passed, bool)
 
 
 def _recent_change(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -> bool:
@@ -312,7 +338,7 @@ def is_active(observation: Observation, params: SbmpcParams, memory: PlannerMemo
     _, assessed, kept_passed = _encounter(observation, a, memory, params)
     # a passed target kept from assessment only by the memory keeps the planner running, so the memory is kept
     return bool(assessed.any() or kept_passed.any() or _recent_change(observation, memory, params)
-                or _held_in_play(observation, a, memory).any()
+                or _held_in_play(observation, a, memory, _passed_and_clear(observation, a, params)).any()
                 or _may_come_close(observation, params, a.safe_m).any())
 
 
@@ -409,13 +435,17 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     give_way_duty = assessed & ((sit == enc.HEAD_ON) | (sit == enc.OVERTAKING) | (sit == enc.CROSSING_GIVE_WAY))
     acting = bool(give_way_duty.any() or (stage > enc.STAND_ON_KEEP).any())
     cost_stage = readonly(np.where(acting & (stage == enc.STAND_ON_KEEP), enc.STAND_ON_NONE, stage), np.int64)
-    held_in_play = _held_in_play(observation, assessment, memory)
+    passed_clear = _passed_and_clear(observation, assessment, params)
+    held_in_play = _held_in_play(observation, assessment, memory, passed_clear)
     pred = predict(assessed)
     tn, te = predict_targets(tg.north_m, tg.east_m, vn, ve, pred.time_s)
     tn.setflags(write=False)
     te.setflags(write=False)
     m = measured(cost_stage)
-    hazards = (m.hazard > 0.0).any(axis=0) | held_in_play
+    # every target in play holds the maneuver, the ones seen only through the tail beyond the horizon included: they
+    # are in play at the next plan (memory), and a maneuver that returned before them would be dropped then
+    seen = (m.hazard > 0.0).any(axis=0) | held_in_play
+    hazards = ((_with_tail(m) if (assessed | seen).any() else m).hazard > 0.0).any(axis=0) | held_in_play
     if (hazards & ~assessed).any():  # hazard-only targets also hold the maneuver until they are passed
         pred = predict(assessed | hazards, pred)
         m = measured(cost_stage)
@@ -432,11 +462,17 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     # time window keeps from assessment: a port turn towards it is judged (Rule 14(a), 17(c)); a clear passing is not
     on_course = hazard_only & (encounter.cpa_m < safe + params.d_close_m - params.d_safe_m)
     m = costs.with_port_turns_against(m, on_course, encounter.situation, encounter.relative_bearing_rad, offsets)
+    m = costs.without_side_switches_far_astern(m, encounter.range_m >= safe + params.d_close_m - params.d_safe_m,
+                                               encounter.situation)
     recent = _recent_change(observation, memory, params)
     active = bool(assessed.any() or hazard_only.any() or recent)
     memory_in = memory if active else NOMINAL_MEMORY
     in_force = active and (memory_in.course_offset_rad != 0.0 or memory_in.speed_factor != 1.0 or recent)
-    switch = params.recent_switch_cost if recent else params.switch_cost
+    # Rule 8(e): a speed reduction is kept only while necessary; at the plan where a target in play is first passed
+    # and clear, the next action (resuming speed, with an alteration if another vessel needs one) is chosen afresh
+    released = memory_in.speed_factor < 1.0 and any(g and tid in memory.in_play and tid not in memory.passed
+                                                     for tid, g in zip(tg.ids, passed_clear, strict=True))
+    switch = params.recent_switch_cost if recent else (0.0 if released else params.switch_cost)
     terms = {
         "collision": costs.collision_cost(m),
         "colregs": costs.colregs_cost(m, encounter.situation, params),
@@ -463,7 +499,7 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     changed = offsets[chosen] != memory.course_offset_rad or factors[chosen] != memory.speed_factor
     # passed after being in play (or passed before and not assessed again); kept through an inactive plan
     was_in_play = set(memory.in_play) | set(dict(memory.situations))
-    passed = tuple(tid for tid, a, g in zip(tg.ids, assessed, assessment.passed, strict=True)
+    passed = tuple(tid for tid, a, g in zip(tg.ids, assessed, passed_clear, strict=True)
                    if not a and (tid in memory.passed or (g and tid in was_in_play)))
     memory_out = PlannerMemory(float(offsets[chosen]), float(factors[chosen]), held, held_stages,
                                observation.time_s if changed else memory_in.changed_at_s,
