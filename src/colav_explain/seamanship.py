@@ -22,7 +22,8 @@ from colav_explain.units import wrap_to_pi
 MIN_CHANGE_GAP_S = 15.0
 """Two changes of maneuver closer than this count as a zig-zag."""
 SETTLE_S = 120.0
-"""After the last target is out of play the run must last max(this, 3 t_90) to judge the return to the route."""
+"""After the last target is out of play the run must last max(this, 3 t_90, the LOS return time) to judge the return
+to the route (:func:`los_return_time_s`)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -171,17 +172,38 @@ def _port_turns(run: RunRecord) -> int:
     return bad
 
 
+def los_return_time_s(cross_track_m: float, tolerance_m: float, lookahead_m: float, speed_mps: float) -> float:
+    """Time LOS guidance needs to bring a cross-track error down to ``tolerance_m`` on a straight leg.
+
+    With the course taken at once, de/dt = −U e / √(e² + Δ²); integrated in closed form,
+    T = [F(e₀) − F(e_tol)] / U with F(e) = √(e² + Δ²) − Δ ln((Δ + √(e² + Δ²)) / e).
+    """
+    if cross_track_m <= tolerance_m:
+        return 0.0
+
+    def f(e: float) -> float:
+        r = math.hypot(e, lookahead_m)
+        return r - lookahead_m * math.log((lookahead_m + r) / e)
+
+    return (f(cross_track_m) - f(tolerance_m)) / speed_mps
+
+
 def _back_on_route(run: RunRecord, in_play: np.ndarray) -> bool | None:
     plans = run.plans
     rows = np.flatnonzero(in_play.any(axis=1))
     if rows.size == 0:
         return None
-    model = plans[0].observation.own.model
+    own = plans[0].observation.own
+    model = own.model
     last = plans[int(rows[-1])].time_s
+    tolerance = max(50.0, model.length_m)
     t90 = (math.pi / 2.0) / model.max_turn_rate_rad_s + model.course_time_constant_s
-    if run.times_s[-1] - last < max(SETTLE_S, 3.0 * t90):
+    # a ship released far off its route needs the time LOS takes to bring it back (a run ending sooner is too short)
+    off = _cross_track_m(run, min(int(np.searchsorted(run.times_s, last - 1e-9)), len(run.times_s) - 1))
+    back = los_return_time_s(off, tolerance, own.route.lookahead_m, own.route.speed_mps)
+    if run.times_s[-1] - last < max(SETTLE_S, 3.0 * t90, back):
         return None
-    return _cross_track_m(run, len(run.times_s) - 1) < max(50.0, model.length_m)
+    return _cross_track_m(run, len(run.times_s) - 1) < tolerance
 
 
 @dataclass(frozen=True, slots=True)
