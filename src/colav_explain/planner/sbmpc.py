@@ -56,6 +56,9 @@ class PlannerMemory:
     overtaking it. Its hazard still counts in the collision term like any other target's."""
 
 
+SLOWED = 0.9
+"""Below this fraction of its route speed the own ship has slowed down (the vessel models keep speed in a turn)."""
+
 NOMINAL_MEMORY = PlannerMemory()
 """The memory of a planner that has not manoeuvred (follows the autopilot)."""
 
@@ -213,8 +216,11 @@ class _Assessment:
     d_safe,i itself within ``risk_time_s``, not the wider Rule 7 ring), and a situation."""
     kept_passed: NDArray[np.bool_]
     """The passed targets kept from assessment only by that hysteresis (a Rule 7 risk, but no new one)."""
+    passed_clear: NDArray[np.bool_]
+    """Passed and clear (:func:`_passed_and_clear`): ``passed``, and when the own ship has slowed, also at its route
+    speed."""
     held_in_play: NDArray[np.bool_]
-    """In play at the last plan (``PlannerMemory.in_play``) and not yet passed."""
+    """In play at the last plan (``PlannerMemory.in_play``) and not yet passed and clear."""
     stage: NDArray[np.int64]
     """Rule 17 stage per assessed target (``encounter.stand_on_stage``), never going back from 17(a)(ii)/(b) once
     reached (``PlannerMemory.stand_on``)."""
@@ -328,8 +334,35 @@ def _assess(observation: Observation, memory: PlannerMemory, params: SbmpcParams
         float(params.stand_on_must_act_tcpa_s))
     costs.frozen(codes, geometry, rings, flags)
     rng, brg, rel, aspect, cpa, tcpa = geometry
-    return _Assessment(Encounter(codes[0], rng, brg, rel, aspect, cpa, tcpa), rings[0], rings[1], flags[0], flags[1],
-                       flags[2], flags[3], codes[1], codes[2])
+    passed_now, held_in_play = flags[0], flags[3]
+    passed_clear = _passed_and_clear(observation, passed_now, rings[1], vn_mps, ve_mps, params)
+    if passed_clear is not passed_now:  # a target passed only because the own ship slowed stays in play
+        held_in_play = readonly(held_in_play | (np.array([tid in in_play for tid in tg.ids], dtype=bool) & passed_now
+                                                & ~passed_clear), bool)
+    return _Assessment(Encounter(codes[0], rng, brg, rel, aspect, cpa, tcpa), rings[0], rings[1], passed_now, flags[1],
+                       flags[2], passed_clear, held_in_play, codes[1], codes[2])
+
+
+def _passed_and_clear(observation: Observation, passed: NDArray[np.bool_], safe_m: Array, vn_mps: Array,
+                      ve_mps: Array, params: SbmpcParams) -> NDArray[np.bool_]:
+    """Passed (range opening beyond d_safe,i) and clear; when the own ship has slowed, also at its route speed.
+
+    Below ``SLOWED`` of the route speed, the straight-line track of the own ship from here on the autopilot's course
+    at U_ref must not bring the target inside d_safe,i within ``risk_time_s`` (the return test of the prediction,
+    item 10 of docs/planner.md): a slower vessel ahead whose range opens only because the own ship has stopped is
+    not passed (Rule 13(d): "finally past and clear"). Returns ``passed`` itself when nothing changes.
+    """
+    own, tg = observation.own, observation.targets
+    if not passed.any() or own.speed_mps >= SLOWED * own.route.speed_mps:
+        return passed
+    course_ref, _ = guide(own.route, own.north_m, own.east_m, own.leg_index)
+    wn = vn_mps - own.route.speed_mps * math.cos(float(course_ref))
+    we = ve_mps - own.route.speed_mps * math.sin(float(course_ref))
+    pn, pe = tg.north_m - own.north_m, tg.east_m - own.east_m
+    w2 = wn * wn + we * we
+    t = np.clip(-(pn * wn + pe * we) / np.maximum(w2, 1e-12), 0.0, params.risk_time_s)
+    clear = np.hypot(pn + wn * t, pe + we * t) > safe_m
+    return readonly(passed & clear, bool)
 
 
 def _recent_change(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -> bool:
@@ -461,7 +494,12 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     tn.setflags(write=False)
     te.setflags(write=False)
     m = measured(cost_stage)
-    hazards = (m.hazard > 0.0).any(axis=0) | held_in_play
+    # every target in play holds the maneuver, the ones seen only through the tail beyond the horizon included: they
+    # are in play at the next plan (memory), and a maneuver that returned before them would be dropped then
+    seen = (m.hazard > 0.0).any(axis=0)
+    hazards = seen | held_in_play
+    if (assessed | hazards).any():
+        hazards = hazards | (m.tail_hazard > 0.0).any(axis=0)
     if (hazards & ~assessed).any():  # hazard-only targets also hold the maneuver until they are passed
         pred = predict(assessed | hazards, pred)
         m = measured(cost_stage)
@@ -482,16 +520,23 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     if any_hazard_only:
         on_course = hazard_only & (encounter.cpa_m < safe + params.d_close_m - params.d_safe_m)
         m = costs.with_port_turns_against(m, on_course, encounter.situation, encounter.relative_bearing_rad, offsets)
+    m = costs.without_side_switches_far_astern(m, encounter.range_m >= safe + params.d_close_m - params.d_safe_m,
+                                               encounter.situation)
     recent = _recent_change(observation, memory, params)
     active = bool(assessed.any() or any_hazard_only or recent)
     memory_in = memory if active else NOMINAL_MEMORY
     in_force = active and (memory_in.course_offset_rad != 0.0 or memory_in.speed_factor != 1.0 or recent)
-    switch = params.recent_switch_cost if recent else params.switch_cost
+    passed_clear = assessment.passed_clear
+    # Rule 8(e): a speed reduction is kept only while necessary; at the plan where a target in play is first passed
+    # and clear, the next action (resuming speed, with an alteration if another vessel needs one) is chosen afresh
+    released = memory_in.speed_factor < 1.0 and any(g and tid in memory.in_play and tid not in memory.passed
+                                                     for tid, g in zip(tg.ids, passed_clear.tolist(), strict=True))
+    switch = params.recent_switch_cost if recent else (0.0 if released else params.switch_cost)
     terms, total = costs.cost_terms(m, encounter.situation, offsets, factors, params, memory_in.course_offset_rad,
                                     memory_in.speed_factor, switch if in_force else 0.0)
     chosen = _choose(total, offsets, factors)
     ids, situations, stages = tg.ids, encounter.situation.tolist(), stage.tolist()
-    assessed_list, hazard_only_list, passed_now = assessed.tolist(), hazard_only.tolist(), assessment.passed.tolist()
+    assessed_list, hazard_only_list, passed_now = assessed.tolist(), hazard_only.tolist(), passed_clear.tolist()
     held = tuple((tid, code) for tid, code, a in zip(ids, situations, assessed_list, strict=True) if a and code)
     held_stages = tuple((tid, s) for tid, s, a in zip(ids, stages, assessed_list, strict=True)
                         if a and s > enc.STAND_ON_KEEP)
