@@ -383,9 +383,20 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _joined_foil(argv: Sequence[str]) -> list[str]:
+    """``--foil -30,1`` as ``--foil=-30,1``: argparse takes a value starting with '-' (a port turn) for an option."""
+    out: list[str] = []
+    for token in argv:
+        if out and out[-1] == "--foil" and token[:1] == "-" and token[1:2].isdigit():
+            out[-1] = f"--foil={token}"
+        else:
+            out.append(token)
+    return out
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``colav-explain`` command."""
-    args = build_parser().parse_args(argv)
+    args = build_parser().parse_args(_joined_foil(sys.argv[1:] if argv is None else argv))
     try:
         return int(args.func(args))
     except InputError as exc:

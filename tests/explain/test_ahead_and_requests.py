@@ -252,3 +252,13 @@ def test_explain_cli_writes_the_documented_json(tmp_path):
         assert foil["text"] in r.stdout
     r = cli("explain", "trial-2-crossing", "--json", "-")
     assert json.loads(r.stdout)["scenario_id"] == "trial-2-crossing"
+
+
+def test_a_port_turn_foil_is_taken_as_a_value_not_an_option():
+    """`--foil -30,1` (a port turn, as docs/explanations.md writes it) is the requested candidate, like `--foil=-30,1`."""
+    spaced, joined = (cli("explain", "trial-1-head-on", *foil, "--json", "-") for foil in
+                      (["--foil", "-30,1"], ["--foil=-30,1"]))
+    assert spaced.returncode == 0, spaced.stderr
+    foils = json.loads(spaced.stdout)["foils"]
+    assert [(f["course_offset_deg"], f["speed_factor"]) for f in foils if f["role"] == "requested"] == [(-30.0, 1.0)]
+    assert spaced.stdout == joined.stdout
