@@ -10,6 +10,7 @@ never to port for a port-side crosser, head-on passing port to port, changes clo
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from itertools import pairwise
 
@@ -17,6 +18,7 @@ import numpy as np
 
 from colav_explain.pipeline import RunRecord
 from colav_explain.planner import encounter as enc
+from colav_explain.sim.vessels import VesselModel
 from colav_explain.units import wrap_to_pi
 
 MIN_CHANGE_GAP_S = 15.0
@@ -84,15 +86,32 @@ def rectangles_overlap(a: np.ndarray, b: np.ndarray) -> bool:
     return True
 
 
-def _cross_track_m(run: RunRecord, j: int) -> float:
-    pts = np.array(run.scenario.own_ship.route.waypoints_m)
-    p = np.array([run.own_north_m[j], run.own_east_m[j]])
+def route_distance_m(waypoints_m: Sequence[tuple[float, float]], north_m: float, east_m: float) -> float:
+    """Distance (m) from a position to the nearest point of a route's polyline."""
+    pts = np.array(waypoints_m)
+    p = np.array([north_m, east_m])
     best = math.inf
     for a, b in pairwise(pts):
         ab = b - a
         t = float(np.clip(np.dot(p - a, ab) / np.dot(ab, ab), 0.0, 1.0))
         best = min(best, float(np.linalg.norm(p - (a + t * ab))))
     return best
+
+
+def _cross_track_m(run: RunRecord, j: int) -> float:
+    return route_distance_m(run.scenario.own_ship.route.waypoints_m, float(run.own_north_m[j]),
+                            float(run.own_east_m[j]))
+
+
+def settle_time_s(model: VesselModel, lookahead_m: float, speed_mps: float, cross_track_m: float,
+                  tolerance_m: float) -> float:
+    """How long a run must go on after its last target leaves play for its return to the route to be judged.
+
+    max(``SETTLE_S``, 3 t_90, the LOS return time from ``cross_track_m`` to ``tolerance_m``): a ship released far
+    off its route needs the time LOS takes to bring it back, and a run ending sooner is too short to tell.
+    """
+    t90 = (math.pi / 2.0) / model.max_turn_rate_rad_s + model.course_time_constant_s
+    return max(SETTLE_S, 3.0 * t90, los_return_time_s(cross_track_m, tolerance_m, lookahead_m, speed_mps))
 
 
 def run_figures(run: RunRecord) -> RunFigures:
@@ -197,11 +216,8 @@ def _back_on_route(run: RunRecord, in_play: np.ndarray) -> bool | None:
     model = own.model
     last = plans[int(rows[-1])].time_s
     tolerance = max(50.0, model.length_m)
-    t90 = (math.pi / 2.0) / model.max_turn_rate_rad_s + model.course_time_constant_s
-    # a ship released far off its route needs the time LOS takes to bring it back (a run ending sooner is too short)
     off = _cross_track_m(run, min(int(np.searchsorted(run.times_s, last - 1e-9)), len(run.times_s) - 1))
-    back = los_return_time_s(off, tolerance, own.route.lookahead_m, own.route.speed_mps)
-    if run.times_s[-1] - last < max(SETTLE_S, 3.0 * t90, back):
+    if run.times_s[-1] - last < settle_time_s(model, own.route.lookahead_m, own.route.speed_mps, off, tolerance):
         return None
     return _cross_track_m(run, len(run.times_s) - 1) < tolerance
 

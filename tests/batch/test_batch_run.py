@@ -262,3 +262,21 @@ def test_warm_up_compiles_every_kernel_a_task_runs(tmp_path):
     files = json.loads(done.stdout)
     assert any(f.endswith(".nbc") for f in files["after_warm_up"])
     assert files["after_runs"] == files["after_warm_up"]
+
+
+def test_back_on_route_is_judged_only_when_the_run_lasts_long_enough():
+    """A run cut off just after its last active plan is not judged (None); the whole run is, and is back."""
+    from dataclasses import replace
+
+    from colav_explain.scenario.library import load
+    from colav_explain.seamanship import SETTLE_S
+
+    scenario = load("trial-1-head-on")
+    run = run_scenario(scenario)
+    last_active_s = max(p.time_s for p in run.plans if p.active)
+    assert last_active_s + SETTLE_S < scenario.duration_s  # the library run goes on for minutes after it
+    assert summarise(scenario).row["back_on_route"] is True
+    cut = replace(scenario, duration_s=last_active_s + 10.0)
+    row = summarise(cut).row
+    assert row["back_on_route"] is None
+    assert isinstance(row["final_cross_track_m"], float) and abs(row["final_cross_track_m"]) < 1e4  # still reported

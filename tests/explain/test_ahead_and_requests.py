@@ -255,7 +255,7 @@ def test_explain_cli_writes_the_documented_json(tmp_path):
 
 
 def test_a_port_turn_foil_is_taken_as_a_value_not_an_option():
-    """`--foil -30,1` (a port turn, as docs/explanations.md writes it) is the requested candidate, like `--foil=-30,1`."""
+    """`--foil -30,1` (a port turn, as docs/explanations.md writes it) is the requested candidate (`--foil=-30,1`)."""
     spaced, joined = (cli("explain", "trial-1-head-on", *foil, "--json", "-") for foil in
                       (["--foil", "-30,1"], ["--foil=-30,1"]))
     assert spaced.returncode == 0, spaced.stderr

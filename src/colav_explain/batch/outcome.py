@@ -25,7 +25,9 @@ from colav_explain.run_setup import build_params
 from colav_explain.scenario.generate import generate
 from colav_explain.scenario.io import parse_scenario
 from colav_explain.scenario.model import Scenario
+from colav_explain.seamanship import route_distance_m, settle_time_s
 from colav_explain.sim.guidance import leg_coordinates
+from colav_explain.sim.state import OwnShipState
 from colav_explain.sim.world import Steps
 from colav_explain.units import course_deg_0_360, deg
 
@@ -182,10 +184,27 @@ def summarise(scenario: Scenario, score_params: ScoreParams = DEFAULT_SCORE_PARA
     _, cross = leg_coordinates(own.route, own.north_m, own.east_m, own.leg_index)
     nominal_end = (end.course_offset_rad, end.speed_factor) == (0.0, 1.0)
     row = _row(scenario, targets, first, rec, nominal_end, float(cross), own_length)
+    if not _long_enough(scenario, rec, a, own):
+        row["back_on_route"] = None  # not judged: the run ended before LOS could bring the ship back
     row["planner_time_s"] = rec.planner_time_s
     row["run_time_s"] = time.perf_counter() - started
     collision = any(t["clearance_m"] < 0.0 for t in targets)
     return Outcome(row, _compact(scenario, params, rec, a), collision)
+
+
+def _long_enough(scenario: Scenario, rec: _Recorder, a: dict[str, np.ndarray], own: OwnShipState) -> bool:
+    """Whether the run went on long enough after its last active plan to judge the return to the route.
+
+    The criterion of the seamanship figures (:func:`colav_explain.seamanship.settle_time_s`), from the cross-track
+    error at the last active plan and this row's tolerance max(``BACK_ON_ROUTE_M``, own length).
+    """
+    active = [p.time_s for p in rec.plans if p.active]
+    if not active:
+        return True
+    j = min(int(np.searchsorted(a["t"], active[-1] - 1e-9)), len(a["t"]) - 1)
+    off = route_distance_m(scenario.own_ship.route.waypoints_m, float(a["on"][j]), float(a["oe"][j]))
+    return bool(a["t"][-1] - active[-1] >= settle_time_s(own.model, own.route.lookahead_m, own.route.speed_mps, off,
+                                                          max(BACK_ON_ROUTE_M, own.model.length_m)))
 
 
 def _row(scenario: Scenario, targets: list[dict[str, Any]], first: _PlanDigest | None, rec: _Recorder,

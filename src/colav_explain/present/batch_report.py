@@ -171,7 +171,8 @@ def report_html(rows: Sequence[dict[str, Any]], manifest: dict[str, Any]) -> str
     facts = [("scenarios", len(rows)), ("run", len(ok)), ("failed", len(rows) - len(ok)),
              ("collisions", sum(bool(r["collision"]) for r in ok)),
              ("runs with a broken explanation invariant", sum(not r["invariants_ok"] for r in ok)),
-             ("back on route at the end", sum(bool(r["back_on_route"]) for r in ok)),
+             ("back on route at the end", sum(r["back_on_route"] is True for r in ok)),
+             ("runs too short to judge the return to the route", sum(r["back_on_route"] is None for r in ok)),
              ("planner time, all runs (s)", f"{planner:.1f}"),
              ("package version", manifest.get("package_version")), ("git commit", manifest.get("git_commit")),
              ("executor", manifest.get("settings", {}).get("executor"))]
