@@ -265,7 +265,7 @@ def test_warm_up_compiles_every_kernel_a_task_runs(tmp_path):
 
 
 def test_back_on_route_is_judged_only_when_the_run_lasts_long_enough():
-    """A run cut off just after its last active plan is not judged (None); the whole run is, and is back."""
+    """A run cut off just after its last active plan, the ship not back yet, is not judged (None); the whole run is."""
     from dataclasses import replace
 
     from colav_explain.scenario.library import load
@@ -278,5 +278,5 @@ def test_back_on_route_is_judged_only_when_the_run_lasts_long_enough():
     assert summarise(scenario).row["back_on_route"] is True
     cut = replace(scenario, duration_s=last_active_s + 10.0)
     row = summarise(cut).row
-    assert row["back_on_route"] is None
+    assert row["back_on_route"] is None and abs(row["final_cross_track_m"]) > 25.0  # not back yet, run too short
     assert isinstance(row["final_cross_track_m"], float) and abs(row["final_cross_track_m"]) < 1e4  # still reported

@@ -184,8 +184,8 @@ def summarise(scenario: Scenario, score_params: ScoreParams = DEFAULT_SCORE_PARA
     _, cross = leg_coordinates(own.route, own.north_m, own.east_m, own.leg_index)
     nominal_end = (end.course_offset_rad, end.speed_factor) == (0.0, 1.0)
     row = _row(scenario, targets, first, rec, nominal_end, float(cross), own_length)
-    if not _long_enough(scenario, rec, a, own):
-        row["back_on_route"] = None  # not judged: the run ended before LOS could bring the ship back
+    if not row["back_on_route"] and not _long_enough(scenario, rec, a, own):
+        row["back_on_route"] = None  # not judged: not back yet, and the run ended before LOS could bring it back
     row["planner_time_s"] = rec.planner_time_s
     row["run_time_s"] = time.perf_counter() - started
     collision = any(t["clearance_m"] < 0.0 for t in targets)
