@@ -316,6 +316,7 @@ def _assess(observation: Observation, memory: PlannerMemory, params: SbmpcParams
     own_vn, own_ve = own.speed_mps * np.cos(own.course_rad), own.speed_mps * np.sin(own.course_rad)
     situations, stages = dict(memory.situations), dict(memory.stand_on)
     passed, in_play = set(memory.passed), set(memory.in_play)
+    was_in_play = np.array([tid in in_play for tid in tg.ids], dtype=np.bool_)
 
     def f64(a: Array) -> Array:
         return np.ascontiguousarray(a, dtype=np.float64)
@@ -327,7 +328,7 @@ def _assess(observation: Observation, memory: PlannerMemory, params: SbmpcParams
         np.array([situations.get(tid, -1) for tid in tg.ids], dtype=np.int64),
         np.array([stages.get(tid, 0) for tid in tg.ids], dtype=np.int64),
         np.array([tid in passed for tid in tg.ids], dtype=np.bool_),
-        np.array([tid in in_play for tid in tg.ids], dtype=np.bool_), float(params.d_safe_m),
+        was_in_play, float(params.d_safe_m),
         float(params.target_domain_lengths), float(params.d_close_m), float(params.risk_time_s),
         float(params.d_init_m), float(params.moving_speed_mps), float(params.head_on_angle_rad),
         float(params.overtaking_angle_rad), float(params.stand_on_may_act_tcpa_s),
@@ -337,8 +338,7 @@ def _assess(observation: Observation, memory: PlannerMemory, params: SbmpcParams
     passed_now, held_in_play = flags[0], flags[3]
     passed_clear = _passed_and_clear(observation, passed_now, rings[1], vn_mps, ve_mps, params)
     if passed_clear is not passed_now:  # a target passed only because the own ship slowed stays in play
-        held_in_play = readonly(held_in_play | (np.array([tid in in_play for tid in tg.ids], dtype=bool) & passed_now
-                                                & ~passed_clear), bool)
+        held_in_play = readonly(held_in_play | (was_in_play & passed_now & ~passed_clear), bool)
     return _Assessment(Encounter(codes[0], rng, brg, rel, aspect, cpa, tcpa), rings[0], rings[1], passed_now, flags[1],
                        flags[2], passed_clear, held_in_play, codes[1], codes[2])
 
