@@ -18,15 +18,25 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from colav_explain.planner.params import SbmpcParams
-from colav_explain.planner.prediction import node_count, predict_own
-from colav_explain.sim.guidance import RouteGeometry, guide_kernel, los_direction_kernel, los_kernel
+from colav_explain.planner.prediction import _holding, node_count, predict_own
+from colav_explain.sim.guidance import (
+    RouteGeometry,
+    active_leg_kernel,
+    guide_kernel,
+    leg_done_kernel,
+    los_direction_from_cross,
+    los_direction_kernel,
+    los_kernel,
+)
 from colav_explain.sim.vessel_models import (
+    NEAR_COMMAND_RAD,
     SMALL_TURN_RAD,
     _wrap_once,
     rk4_kernel,
     rk4_turning,
     small_turns,
     turn_kernel,
+    wrap_free,
     wrap_kernel,
 )
 from colav_explain.sim.vessels import FERRY, TELEMETRON, model_constants
@@ -109,7 +119,7 @@ def test_the_carried_direction_stays_the_c_librarys_cos_sin_of_the_course(course
     for i in range(600):
         cmd, ucmd = cmds[(i // 50) % len(cmds)]
         step = rk4_turning(n, e, c, cc, sc, u, cmd, ucmd, constants, dt, True)
-        if small_turns(constants, dt):  # the vectorised rollout's variant: the same numbers
+        if small_turns(constants, dt) and wrap_free(c, cmd):  # the vectorised rollout's variant: the same numbers
             assert rk4_turning(n, e, c, cc, sc, u, cmd, ucmd, constants, dt, False) == step
         n, e, c, cc, sc, u = step
         assert abs(cc - math.cos(c)) <= 3e-13 and abs(sc - math.sin(c)) <= 3e-13
@@ -117,6 +127,86 @@ def test_the_carried_direction_stays_the_c_librarys_cos_sin_of_the_course(course
     assert rk4_kernel(n, e, c, u, cmds[0][0], cmds[0][1], constants, dt) == \
         tuple(x for i, x in enumerate(rk4_turning(n, e, c, math.cos(c), math.sin(c), u, cmds[0][0], cmds[0][1],
                                                   constants, dt, True)) if i not in (3, 4))
+
+
+@settings(max_examples=400, deadline=None)
+@given(course=angle, error=st.floats(-NEAR_COMMAND_RAD, NEAR_COMMAND_RAD), speed=st.floats(0.0, 17.0),
+       speed_cmd=st.floats(-2.0, 20.0), model=st.sampled_from([TELEMETRON, FERRY]), dt=st.sampled_from([0.5, 5.0]))
+def test_the_vectorised_step_is_the_general_one_bit_for_bit_wherever_its_angles_need_one_wrap(course, error, speed,
+                                                                                              speed_cmd, model, dt):
+    # the call-free variant wraps χ_d − χ and χ + turn by one ±2π select: within wrap_free's bounds (|χ| <= π,
+    # |χ_d − χ| <= 3π − 0.5, to their very edges) it is the general step, which wraps by the modulo, bit for bit
+    constants = model_constants(model)
+    assert small_turns(constants, dt)
+    for c in (course, math.pi, -math.pi):
+        cmd = c + error
+        if not wrap_free(c, cmd):  # the sum rounded past the bound
+            continue
+        args = (10.0, -20.0, c, math.cos(c), math.sin(c), speed, cmd, speed_cmd, constants, dt)
+        assert rk4_turning(*args, False) == rk4_turning(*args, True)
+
+
+def test_wrap_free_bounds_the_angles_the_vectorised_step_wraps():
+    assert wrap_free(math.pi, math.pi + NEAR_COMMAND_RAD) and wrap_free(-math.pi, -math.pi - NEAR_COMMAND_RAD)
+    assert not wrap_free(np.nextafter(math.pi, 4.0), 0.0)  # an unwrapped course
+    assert not wrap_free(0.0, np.nextafter(NEAR_COMMAND_RAD, 10.0))
+    # the bound keeps χ_d − χ + π inside [−2π, 4π), where one select wraps as the modulo does
+    assert -2.0 * math.pi < -NEAR_COMMAND_RAD + math.pi and NEAR_COMMAND_RAD + math.pi < 4.0 * math.pi - 0.4
+
+
+@settings(max_examples=300, deadline=None)
+@given(north=st.floats(-3000.0, 6000.0), east=st.floats(-3000.0, 3000.0), leg=st.integers(0, 2))
+def test_leg_switching_by_test_then_switch_is_the_guide_kernels(north, east, leg):
+    # the rollout tests the active leg once (leg_done_kernel) and switches only then (active_leg_kernel from the
+    # next leg): the same leg as guide_kernel's loop, and active_leg_kernel is the leg guide_kernel returns
+    route = RouteGeometry.from_waypoints(((0.0, 0.0), (1500.0, 300.0), (3000.0, -900.0), (3100.0, -950.0)), 7.0,
+                                         300.0, 150.0)
+    legs, lookahead, radius = route.kernel_args()
+    course, expected = guide_kernel(legs, lookahead, radius, north, east, leg)
+    switched = active_leg_kernel(legs, radius, north, east, leg + 1) if leg_done_kernel(legs, radius, north, east,
+                                                                                         leg) else leg
+    assert switched == expected == active_leg_kernel(legs, radius, north, east, leg)
+    assert course == los_kernel(legs, lookahead, north, east, expected)
+
+
+def _released_by_definition(north, east, vn, ve, back_vn, back_ve, targets):
+    """Every target passed and clear (range opening, outside d_safe), and resuming keeps the CPA outside d_safe."""
+    for tn, te, tvn, tve, safe in targets:
+        pn, pe = tn - north, te - east
+        if not (pn * (tvn - vn) + pe * (tve - ve) > 0.0 and pn * pn + pe * pe > safe * safe):
+            return False
+        wn, we = tvn - back_vn, tve - back_ve
+        closing = -(pn * wn + pe * we)
+        if closing > 0.0 and wn * wn + we * we > 0.0:
+            tc = closing / (wn * wn + we * we)
+            if (pn + wn * tc) ** 2 + (pe + we * tc) ** 2 <= safe * safe:
+                return False
+    return True
+
+
+target = st.tuples(st.floats(-2000.0, 2000.0), st.floats(-2000.0, 2000.0), st.floats(-8.0, 8.0),
+                   st.floats(-8.0, 8.0), st.floats(50.0, 600.0))
+
+
+@settings(max_examples=400, deadline=None)
+@given(north=st.floats(-500.0, 500.0), east=st.floats(-500.0, 500.0), vn=st.floats(-8.0, 8.0),
+       ve=st.floats(-8.0, 8.0), cross=st.floats(-800.0, 800.0), targets=st.lists(target, min_size=1, max_size=6))
+def test_the_release_test_answers_the_definition_from_any_first_target(north, east, vn, ve, cross, targets):
+    # _holding tries the targets from the one that held the offset last; the answer (released or not) is the
+    # definition's whatever the first, and a target it names does hold the offset on its own
+    # the direction to resume along is the LOS direction from the cross-track error (tested above against the C
+    # library); what is checked here is the release logic
+    route = RouteGeometry.from_waypoints(((0.0, 0.0), (3000.0, 1000.0)), 7.0, 300.0, 150.0)
+    legs, lookahead, _ = route.kernel_args()
+    back_cos, back_sin = los_direction_from_cross(legs, lookahead, 0, cross)
+    tn, te, tvn, tve, safe = (np.array(column, dtype=np.float64) for column in zip(*targets, strict=True))
+    expected = _released_by_definition(north, east, vn, ve, 7.0 * back_cos, 7.0 * back_sin, targets)
+    for first in range(len(targets)):
+        held_by = _holding(north, east, vn, ve, legs, lookahead, 0, cross, 7.0, tn, te, tvn, tve, safe * safe, first)
+        assert (held_by < 0) == expected
+        if held_by >= 0:
+            assert not _released_by_definition(north, east, vn, ve, 7.0 * back_cos, 7.0 * back_sin,
+                                               [targets[held_by]])
 
 
 def _stepped_nodes(route, model, course_rad, offset, factor, params):
@@ -132,10 +222,12 @@ def _stepped_nodes(route, model, course_rad, offset, factor, params):
     return np.array(rows)
 
 
-@pytest.mark.parametrize(("model", "step_s"), [(TELEMETRON, 5.0), (TELEMETRON, 10.0), (FERRY, 10.0)])
-def test_lock_step_rollout_is_a_plain_loop_of_the_simulators_kernels(model, step_s):
+@pytest.mark.parametrize(("model", "step_s", "course_rad"), [(TELEMETRON, 5.0, 0.3), (TELEMETRON, 10.0, 0.3),
+                                                            (FERRY, 10.0, 0.3), (TELEMETRON, 5.0, 0.3 + 2.0 * math.pi)])
+def test_lock_step_rollout_is_a_plain_loop_of_the_simulators_kernels(model, step_s, course_rad):
     # no target: every offset is held for the whole horizon; a dog-leg route makes LOS switch legs and turn.
-    # Telemetron at 10 s (r_max·dt = 1.75 rad) takes the rollout's general path, the others the vectorised one.
+    # Telemetron at 10 s (r_max·dt = 1.75 rad) takes the rollout's general path, the others the vectorised one,
+    # but for a first step from an unwrapped course (0.3 + 2π: not wrap_free), which takes the general one.
     params = SbmpcParams(prediction_step_s=step_s)
     assert small_turns(model_constants(model), step_s) == (step_s * model.max_turn_rate_rad_s <= SMALL_TURN_RAD)
     route = RouteGeometry.from_waypoints(((0.0, 0.0), (1500.0, 300.0), (3000.0, -900.0)), 7.0, model.lookahead_m,
@@ -143,10 +235,10 @@ def test_lock_step_rollout_is_a_plain_loop_of_the_simulators_kernels(model, step
     offs = np.radians(np.tile([-90.0, -45.0, -15.0, 0.0, 15.0, 45.0, 90.0], 2))
     facs = np.repeat([1.0, 0.5], 7)
     none = np.zeros(0)
-    pred = predict_own(0.0, 0.0, 0.3, 7.0, 0, route, model, offs, facs, none, none, none, none, none, params)
+    pred = predict_own(0.0, 0.0, course_rad, 7.0, 0, route, model, offs, facs, none, none, none, none, none, params)
     per_node = round(step_s / params.sample_step_s)
     for k, (off, fac) in enumerate(zip(offs, facs, strict=True)):
-        nodes = _stepped_nodes(route, model, 0.3, off, fac, params)
+        nodes = _stepped_nodes(route, model, course_rad, off, fac, params)
         at_nodes = slice(0, None, per_node)
         got = np.stack((pred.north_m[k, at_nodes], pred.east_m[k, at_nodes], pred.velocity_north_mps[k, at_nodes],
                         pred.velocity_east_mps[k, at_nodes]), axis=1)

@@ -9,8 +9,9 @@ and LOS brings the track back onto the route (Hagen et al. 2022). The second con
 overtaking: alongside a slightly slower vessel the range opens while it is still ahead, and returning then
 crossed its bow. Positions are sampled on the cost grid
 (``sample_step_s``) by cubic Hermite interpolation between the integration nodes, which uses each node's
-position and velocity. The rollout is one compiled kernel (numba) looping over candidates; it calls the
-simulator's own one-ship kernels (``guide_kernel``, ``rk4_from_velocity``), so prediction and simulation share code.
+position and velocity. The rollout is one compiled kernel (numba) advancing the candidates in lock-step
+(:func:`_nodes`); it calls the simulator's own one-ship kernels (the parts of ``guide_kernel``, and
+``rk4_turning``), so prediction and simulation share code.
 """
 
 from __future__ import annotations
@@ -23,8 +24,15 @@ from numba import njit
 from numpy.typing import NDArray
 
 from colav_explain.planner.params import SbmpcParams
-from colav_explain.sim.guidance import RouteGeometry, guide_kernel, los_direction_kernel
-from colav_explain.sim.vessel_models import VesselModel, model_constants, rk4_turning, small_turns
+from colav_explain.sim.guidance import (
+    RouteGeometry,
+    active_leg_kernel,
+    leg_done_kernel,
+    leg_kernel,
+    los_course_kernel,
+    los_direction_from_cross,
+)
+from colav_explain.sim.vessel_models import VesselModel, model_constants, rk4_turning, small_turns, wrap_free
 
 Array = NDArray[np.float64]
 
@@ -55,30 +63,37 @@ def node_count(step_s: float, sample_s: float, n_samples: int) -> int:
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _released(north_m: float, east_m: float, vn_mps: float, ve_mps: float, back_vn_mps: float, back_ve_mps: float,
-              time_s: float, targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array,
-              targets_ve_mps: Array, safe2_m2: Array, answered: NDArray[np.bool_]) -> bool:
-    """Whether the held offset may be released at this node.
+def _holding(north_m: float, east_m: float, vn_mps: float, ve_mps: float, legs: Array, lookahead_m: float, leg: int,
+             cross_m: float, speed_ref_mps: float, targets_north_m: Array, targets_east_m: Array,
+             targets_vn_mps: Array, targets_ve_mps: Array, safe2_m2: Array, first: int) -> int:
+    """A target that still holds the offset at this node, or −1 if the offset may be released.
 
-    Every answered target is passed and clear of a ship here at (vn, ve), and resuming (back_vn, back_ve) keeps the
-    straight-line CPA outside d_safe,i (``safe2_m2`` its square).
+    A target holds it unless it is passed and clear of a ship here at (vn, ve) and resuming the route (U_ref along
+    the LOS direction, from the cross-track error on ``leg``) keeps the straight-line CPA outside d_safe,i
+    (``safe2_m2`` its square). The targets are the answered ones at their positions at this node's time; they are
+    tried from ``first`` on (the one that held the offset at the node before is likely to hold it still), and the
+    LOS direction is computed only when a target is passed and clear: the answer is the same in any order.
     """
-    for i in range(targets_north_m.shape[0]):
-        if not answered[i]:
-            continue
-        pn = (targets_north_m[i] + targets_vn_mps[i] * time_s) - north_m
-        pe = (targets_east_m[i] + targets_ve_mps[i] * time_s) - east_m
+    n_targets = targets_north_m.shape[0]
+    back_vn, back_ve, have_back = 0.0, 0.0, False
+    for j in range(n_targets):
+        i = first + j
+        i = i - n_targets if i >= n_targets else i
+        pn, pe = targets_north_m[i] - north_m, targets_east_m[i] - east_m
         opening = pn * (targets_vn_mps[i] - vn_mps) + pe * (targets_ve_mps[i] - ve_mps)
         if not (opening > 0.0 and pn * pn + pe * pe > safe2_m2[i]):
-            return False
+            return i
         # resuming the route: the straight-line CPA from here must stay outside d_safe,i
-        wn, we = targets_vn_mps[i] - back_vn_mps, targets_ve_mps[i] - back_ve_mps
+        if not have_back:
+            back_cos, back_sin = los_direction_from_cross(legs, lookahead_m, leg, cross_m)
+            back_vn, back_ve, have_back = speed_ref_mps * back_cos, speed_ref_mps * back_sin, True
+        wn, we = targets_vn_mps[i] - back_vn, targets_ve_mps[i] - back_ve
         closing, w2 = -(pn * wn + pe * we), wn * wn + we * we
         if closing > 0.0 and w2 > 0.0:
             tc = closing / w2
             if (pn + wn * tc) ** 2 + (pe + we * tc) ** 2 <= safe2_m2[i]:
-                return False
-    return True
+                return i
+    return -1
 
 
 @njit(cache=True, error_model="numpy")
@@ -118,6 +133,94 @@ def _advance(north: Array, east: Array, course: Array, cos_course: Array, sin_co
             constants, step_s, large_turns)
 
 
+@njit(cache=True, inline="always")
+def _store_node(nodes: Array, c: int, k: int, north_m: float, east_m: float, speed_mps: float, cos_course: float,
+                sin_course: float) -> None:
+    """Node c of candidate k: position and velocity (U cos χ, U sin χ)."""
+    nodes[0, c, k], nodes[1, c, k] = north_m, east_m
+    nodes[2, c, k], nodes[3, c, k] = speed_mps * cos_course, speed_mps * sin_course
+
+
+@njit(cache=True, error_model="numpy")
+def _nodes(north_m: float, east_m: float, course_rad: float, speed_mps: float, leg: int, legs: Array,
+           lookahead_m: float, acceptance_radius_m: float, speed_ref_mps: float,
+           constants: tuple[float, float, float, float, float], course_offsets_rad: Array, speed_factors: Array,
+           targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
+           safe_distance_m: Array, answered: NDArray[np.bool_], step_s: float, n_nodes: int) -> tuple[Array, Array]:
+    """The integration nodes (4, n_nodes + 1, n_candidates): north, east, v_north, v_east; and the return times.
+
+    Only the ``answered`` targets hold the offsets. The candidates advance in lock-step; at each node, in passes
+    over them: the node; the leg switching and cross-track error; the release test of the candidates still held
+    (the targets' positions at the node computed once); the LOS course command (one C library ``atan`` each); then
+    one RK4 step of all of them (:func:`_advance`, vectorised when no turn can exceed ``SMALL_TURN_RAD``).
+    """
+    n_cand = course_offsets_rad.shape[0]
+    # the RK4 pass runs over whole vectors of lanes (the lanes past n_cand repeat the start and are dropped)
+    n_lanes = -(-n_cand // _LANES) * _LANES
+    answered_at = np.flatnonzero(answered)
+    n_answered = answered_at.shape[0]
+    # the answered targets: their velocities, d_safe,i², and their positions at the node in progress
+    tvn, tve = targets_vn_mps[answered_at], targets_ve_mps[answered_at]
+    safe2 = safe_distance_m[answered_at] * safe_distance_m[answered_at]
+    tn, te = np.empty(n_answered), np.empty(n_answered)
+    north, east, course = np.full(n_lanes, north_m), np.full(n_lanes, east_m), np.full(n_lanes, course_rad)
+    cos_course, sin_course = np.full(n_lanes, np.cos(course_rad)), np.full(n_lanes, np.sin(course_rad))
+    speed, active_leg = np.full(n_lanes, speed_mps), np.full(n_cand, leg)
+    cross, course_ref, offset = np.empty(n_cand), np.empty(n_cand), course_offsets_rad.copy()
+    course_cmd, speed_cmd = np.full(n_lanes, course_rad), np.full(n_lanes, speed_mps)
+    # the candidates still held, in order (a shrinking list), and the target that held each at the last node
+    held, holding = np.empty(n_cand, dtype=np.int64), np.zeros(n_cand, dtype=np.int64)
+    n_held = 0
+    for k in range(n_cand):
+        speed_cmd[k] = speed_ref_mps * speed_factors[k]
+        if n_answered > 0 and (offset[k] != 0.0 or speed_factors[k] != 1.0):
+            held[n_held] = k
+            n_held += 1
+    small = small_turns(constants, step_s)
+    one_leg = legs.shape[0] == 1
+    nodes = np.empty((4, n_nodes + 1, n_cand))
+    return_time = np.full(n_cand, np.inf)
+    for c in range(n_nodes):
+        node_vn, node_ve = nodes[2, c], nodes[3, c]
+        t = c * step_s
+        if not one_leg:
+            for k in range(n_cand):  # the switch is rare: the loop only tests, and stores only on a switch
+                if leg_done_kernel(legs, acceptance_radius_m, north[k], east[k], active_leg[k]):
+                    active_leg[k] = active_leg_kernel(legs, acceptance_radius_m, north[k], east[k], active_leg[k] + 1)
+        for k in range(n_cand):  # a loop of C library calls (atan), which also stores the node
+            _store_node(nodes, c, k, north[k], east[k], speed[k], cos_course[k], sin_course[k])
+            cross[k] = leg_kernel(legs, active_leg[k], north[k], east[k])[1]
+            course_ref[k] = los_course_kernel(legs, lookahead_m, active_leg[k], cross[k])
+        if n_held > 0:
+            for i in range(n_answered):
+                tn[i] = targets_north_m[answered_at[i]] + tvn[i] * t
+                te[i] = targets_east_m[answered_at[i]] + tve[i] * t
+            still = 0
+            for j in range(n_held):
+                k = held[j]
+                holding[k] = _holding(north[k], east[k], node_vn[k], node_ve[k], legs, lookahead_m, active_leg[k],
+                                      cross[k], speed_ref_mps, tn, te, tvn, tve, safe2, holding[k])
+                if holding[k] < 0:
+                    return_time[k], offset[k], speed_cmd[k] = t, 0.0, speed_ref_mps * 1.0
+                else:
+                    held[still] = k
+                    still += 1
+            n_held = still
+        wrapping = 0
+        for k in range(n_cand):
+            course_cmd[k] = course_ref[k] + offset[k]
+            wrapping += not wrap_free(course[k], course_cmd[k])
+        if small and wrapping == 0:
+            _advance(north, east, course, cos_course, sin_course, speed, course_cmd, speed_cmd, constants, step_s,
+                     False)
+        else:
+            _advance(north, east, course, cos_course, sin_course, speed, course_cmd, speed_cmd, constants, step_s,
+                     True)
+    for k in range(n_cand):
+        _store_node(nodes, n_nodes, k, north[k], east[k], speed[k], cos_course[k], sin_course[k])
+    return nodes, return_time
+
+
 @njit(cache=True, error_model="numpy")
 def _rollout(north_m: float, east_m: float, course_rad: float, speed_mps: float, leg: int,
              legs: Array, lookahead_m: float, acceptance_radius_m: float, speed_ref_mps: float,
@@ -127,52 +230,14 @@ def _rollout(north_m: float, east_m: float, course_rad: float, speed_mps: float,
              n_samples: int) -> tuple[Array, Array]:
     """Positions and velocities (4, n_candidates, n_samples + 1) and return times; see :func:`predict_own`.
 
-    Only the ``answered`` targets hold the offsets. The candidates advance in lock-step: at each node a scalar
-    pass over them (node, LOS and leg switching, release of the offset), then one RK4 step of all of them
-    (:func:`_advance`, vectorised when no turn can exceed ``SMALL_TURN_RAD``).
+    The integration nodes come from :func:`_nodes`, the samples between them by cubic Hermite interpolation.
     """
     n_cand = course_offsets_rad.shape[0]
-    # the RK4 pass runs over whole vectors of lanes (the lanes past n_cand repeat the start and are dropped)
-    n_lanes = -(-n_cand // _LANES) * _LANES
-    any_answered = False
-    for i in range(targets_north_m.shape[0]):
-        any_answered = any_answered or answered[i]
-    safe2 = safe_distance_m * safe_distance_m
+    nodes, return_time = _nodes(north_m, east_m, course_rad, speed_mps, leg, legs, lookahead_m, acceptance_radius_m,
+                                speed_ref_mps, constants, course_offsets_rad, speed_factors, targets_north_m,
+                                targets_east_m, targets_vn_mps, targets_ve_mps, safe_distance_m, answered, step_s,
+                                n_nodes)
     basis, first = _hermite_basis(step_s, sample_s, n_nodes, n_samples)
-    north, east, course = np.full(n_lanes, north_m), np.full(n_lanes, east_m), np.full(n_lanes, course_rad)
-    cos_course, sin_course = np.full(n_lanes, np.cos(course_rad)), np.full(n_lanes, np.sin(course_rad))
-    speed, active_leg = np.full(n_lanes, speed_mps), np.full(n_cand, leg)
-    offset, factor = course_offsets_rad.copy(), speed_factors.copy()
-    course_cmd, speed_cmd = np.full(n_lanes, course_rad), np.full(n_lanes, speed_mps)
-    held = np.empty(n_cand, dtype=np.bool_)
-    for k in range(n_cand):
-        held[k] = any_answered and (offset[k] != 0.0 or factor[k] != 1.0)
-    small = small_turns(constants, step_s)
-    nodes = np.empty((4, n_nodes + 1, n_cand))
-    return_time = np.full(n_cand, np.inf)
-    for c in range(n_nodes + 1):
-        t = c * step_s
-        for k in range(n_cand):
-            vn, ve = speed[k] * cos_course[k], speed[k] * sin_course[k]
-            nodes[0, c, k], nodes[1, c, k], nodes[2, c, k], nodes[3, c, k] = north[k], east[k], vn, ve
-            if c == n_nodes:
-                continue
-            course_ref, active_leg[k] = guide_kernel(legs, lookahead_m, acceptance_radius_m, north[k], east[k],
-                                                     active_leg[k])
-            if held[k]:
-                back_cos, back_sin = los_direction_kernel(legs, lookahead_m, north[k], east[k], active_leg[k])
-                if _released(north[k], east[k], vn, ve, speed_ref_mps * back_cos, speed_ref_mps * back_sin, t,
-                             targets_north_m, targets_east_m, targets_vn_mps, targets_ve_mps, safe2, answered):
-                    held[k], return_time[k], offset[k], factor[k] = False, t, 0.0, 1.0
-            course_cmd[k], speed_cmd[k] = course_ref + offset[k], speed_ref_mps * factor[k]
-        if c == n_nodes:
-            break
-        if small:
-            _advance(north, east, course, cos_course, sin_course, speed, course_cmd, speed_cmd, constants, step_s,
-                     False)
-        else:
-            _advance(north, east, course, cos_course, sin_course, speed, course_cmd, speed_cmd, constants, step_s,
-                     True)
     out = np.empty((4, n_cand, n_samples + 1))
     b0, b1, b2, b3, b4, b5 = basis[0], basis[1], basis[2], basis[3], basis[4], basis[5]
     for k in range(n_cand):

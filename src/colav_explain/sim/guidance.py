@@ -5,8 +5,9 @@ e = −(N − N_i) sin α + (E − E_i) cos α and the course reference χ_d = �
 The leg switches to the next one when the along-track distance passes (leg length − R_a): the ship
 is within the acceptance radius R_a of the next waypoint or has passed its normal. After the last
 waypoint the last leg is extended. The public functions are vectorised over ships (arrays of leg indices)
-and run the compiled one-ship kernels ``leg_kernel``, ``los_kernel`` and ``guide_kernel`` (numba), which the planner's
-rollout calls directly.
+and run the compiled one-ship kernels ``leg_kernel``, ``los_kernel`` and ``guide_kernel`` (numba). ``guide_kernel`` is
+``active_leg_kernel`` then ``los_kernel``, and ``los_kernel`` is ``los_course_kernel`` of the cross-track error: the
+planner's rollout calls those parts directly (the cross-track error shared with ``los_direction_from_cross``).
 """
 
 from __future__ import annotations
@@ -89,36 +90,57 @@ def leg_kernel(legs: Array, leg: int, north_m: float, east_m: float) -> tuple[fl
 
 
 @njit(cache=True, inline="always")
+def los_course_kernel(legs: Array, lookahead_m: float, leg: int, cross_m: float) -> float:
+    """LOS course reference χ_d = α + atan(−e / Δ) (rad) on leg ``leg`` from the cross-track error e (m)."""
+    return legs[leg, ANGLE] - np.arctan(cross_m / lookahead_m)
+
+
+@njit(cache=True, inline="always")
 def los_kernel(legs: Array, lookahead_m: float, north_m: float, east_m: float, leg: int) -> float:
     """LOS course reference χ_d = α + atan(−e / Δ) (rad) of one ship on leg ``leg``."""
-    _, cross = leg_kernel(legs, leg, north_m, east_m)
-    return legs[leg, ANGLE] - np.arctan(cross / lookahead_m)
+    return los_course_kernel(legs, lookahead_m, leg, leg_kernel(legs, leg, north_m, east_m)[1])
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def los_direction_from_cross(legs: Array, lookahead_m: float, leg: int, cross_m: float) -> tuple[float, float]:
+    """The direction (cos χ_d, sin χ_d) of the LOS course reference from the cross-track error e (m).
+
+    With x = e / Δ, χ_d = α − atan x, cos(atan x) = 1 / √(1 + x²) and sin(atan x) = x / √(1 + x²), so
+    cos χ_d = (cos α + x sin α) / √(1 + x²) and sin χ_d = (sin α − x cos α) / √(1 + x²).
+    """
+    x = cross_m / lookahead_m
+    ca, sa = legs[leg, COS], legs[leg, SIN]
+    scale = 1.0 / np.sqrt(1.0 + x * x)
+    return (ca + x * sa) * scale, (sa - x * ca) * scale
 
 
 @njit(cache=True, inline="always", error_model="numpy")
 def los_direction_kernel(legs: Array, lookahead_m: float, north_m: float, east_m: float,
                          leg: int) -> tuple[float, float]:
-    """The direction (cos χ_d, sin χ_d) of the LOS course reference of :func:`los_kernel`, without trigonometry.
+    """The direction (cos χ_d, sin χ_d) of the LOS course reference of :func:`los_kernel`, without trigonometry."""
+    return los_direction_from_cross(legs, lookahead_m, leg, leg_kernel(legs, leg, north_m, east_m)[1])
 
-    With x = e / Δ, χ_d = α − atan x, cos(atan x) = 1 / √(1 + x²) and sin(atan x) = x / √(1 + x²), so
-    cos χ_d = (cos α + x sin α) / √(1 + x²) and sin χ_d = (sin α − x cos α) / √(1 + x²).
-    """
-    _, cross = leg_kernel(legs, leg, north_m, east_m)
-    x = cross / lookahead_m
-    ca, sa = legs[leg, COS], legs[leg, SIN]
-    scale = 1.0 / np.sqrt(1.0 + x * x)
-    return (ca + x * sa) * scale, (sa - x * ca) * scale
+
+@njit(cache=True, inline="always")
+def leg_done_kernel(legs: Array, acceptance_radius_m: float, north_m: float, east_m: float, leg: int) -> bool:
+    """Whether a ship on leg ``leg`` switches to the next one: not the last leg, along-track >= length − R_a."""
+    return (leg < legs.shape[0] - 1
+            and leg_kernel(legs, leg, north_m, east_m)[0] >= legs[leg, LENGTH] - acceptance_radius_m)
+
+
+@njit(cache=True, inline="always")
+def active_leg_kernel(legs: Array, acceptance_radius_m: float, north_m: float, east_m: float, leg: int) -> int:
+    """The active leg after waypoint switching (may advance several legs at once) of one ship on leg ``leg``."""
+    while leg_done_kernel(legs, acceptance_radius_m, north_m, east_m, leg):
+        leg += 1
+    return leg
 
 
 @njit(cache=True, inline="always")
 def guide_kernel(legs: Array, lookahead_m: float, acceptance_radius_m: float, north_m: float, east_m: float,
                  leg: int) -> tuple[float, int]:
     """LOS course reference (rad) and active leg of one ship; the route from :meth:`RouteGeometry.kernel_args`."""
-    while leg < legs.shape[0] - 1:
-        along, _ = leg_kernel(legs, leg, north_m, east_m)
-        if not along >= legs[leg, LENGTH] - acceptance_radius_m:
-            break
-        leg += 1
+    leg = active_leg_kernel(legs, acceptance_radius_m, north_m, east_m, leg)
     return los_kernel(legs, lookahead_m, north_m, east_m, leg), leg
 
 

@@ -110,6 +110,21 @@ def small_turns(constants: tuple[float, float, float, float, float], dt_s: float
     return constants[2] * dt_s <= SMALL_TURN_RAD
 
 
+NEAR_COMMAND_RAD = 3.0 * math.pi - 0.5
+"""Largest |χ_d − χ| for which the RK4 step wraps χ_d − χ by one select (:func:`rk4_turning`); then χ_d − χ + π
+lies within [−2π, 4π) with a margin of 0.5 rad for its rounding."""
+
+
+@njit(cache=True, inline="always")
+def wrap_free(course_rad: float, course_cmd_rad: float) -> bool:
+    """Whether every angle an RK4 step from χ = ``course_rad`` towards χ_d wraps stays within ±3π.
+
+    That is |χ| <= π and |χ_d − χ| <= :data:`NEAR_COMMAND_RAD`; with :func:`small_turns` the step may then take
+    ``large_turns=False`` (:func:`rk4_turning`).
+    """
+    return abs(course_rad) <= np.pi and abs(course_cmd_rad - course_rad) <= NEAR_COMMAND_RAD
+
+
 @njit(cache=True)
 def rk4_kernel(north_m: float, east_m: float, course_rad: float, speed_mps: float, course_cmd_rad: float,
                speed_cmd_mps: float, constants: tuple[float, float, float, float, float],
@@ -132,14 +147,17 @@ def rk4_turning(north_m: float, east_m: float, course_rad: float, cos_course: fl
     (:func:`turn_kernel`), and so is the returned (cos, sin) of the new course: a rollout carries them from step
     to step instead of evaluating cos and sin of every stage. The simulator and the planner's rollouts both use it.
     Every turn δ is at most r_max·dt_s (the rates are clipped to ±r_max and the step's turn is their weighted
-    mean), so ``large_turns`` may be False when :func:`small_turns` holds: the step is then free of calls and
-    branches, and a loop of steps over ships vectorises.
+    mean), so ``large_turns`` may be False when :func:`small_turns` holds, |χ| <= π (a wrapped course, as every
+    step returns) and |χ_d − χ| <= :data:`NEAR_COMMAND_RAD` (:func:`wrap_free`): every angle to wrap then lies
+    within ±3π, where one ±2π select is :func:`wrap_kernel` bit for bit, and the step is free of calls, branches
+    and divisions, so that a loop of steps over ships vectorises. Both variants give the same numbers there.
     """
     half = 0.5 * dt_s
     c1, u1 = course_rad, speed_mps
     # the stage course errors wrap(χ_d − χ − δ) as wrap(e1 − δ), e1 = wrap(χ_d − χ): with |δ| <= 1 (not
-    # large_turns) e1 − δ lies within ±3π and one ±2π is all the wrapping it can need
-    e1 = wrap_kernel(course_cmd_rad - c1)
+    # large_turns) e1 − δ lies within ±3π and one ±2π is all the wrapping it can need; so does χ_d − χ itself
+    # (not large_turns: |χ_d − χ| <= NEAR_COMMAND_RAD)
+    e1 = wrap_kernel(course_cmd_rad - c1) if large_turns else _wrap_once(course_cmd_rad - c1)
     r1, a1 = _rates_from_error(e1, u1, speed_cmd_mps, constants)
     d2, u2 = half * r1, u1 + half * a1
     r2, a2 = _rates_from_error(wrap_kernel(e1 - d2) if large_turns else _wrap_once(e1 - d2), u2, speed_cmd_mps,
@@ -159,8 +177,9 @@ def rk4_turning(north_m: float, east_m: float, course_rad: float, cos_course: fl
     turn = sixth * (r1 + 2.0 * r2 + 2.0 * r3 + r4)
     cos_new, sin_new = turn_kernel(cos_course, sin_course, turn, large_turns)
     speed = u1 + sixth * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
-    return (north_m + sixth * vn, east_m + sixth * ve, wrap_kernel(c1 + turn), cos_new, sin_new,
-            speed if speed >= 0.0 else 0.0)
+    # with |χ| <= π and |turn| <= 1 (not large_turns) χ + turn lies within ±3π: one ±2π select wraps it
+    course = wrap_kernel(c1 + turn) if large_turns else _wrap_once(c1 + turn)
+    return north_m + sixth * vn, east_m + sixth * ve, course, cos_new, sin_new, speed if speed >= 0.0 else 0.0
 
 
 @njit(cache=True)
