@@ -25,7 +25,7 @@ SB-MPC takes max_i max_t of (C R + κ μ + κ_TC τ) instead; see ``docs/planner
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
@@ -88,6 +88,12 @@ class Measures:
     """(k, i) time of that CPA (nan if none)."""
     aspect_at_cpa_rad: Array
     """(k, i) own ship's bearing from the target's course at the CPA (the side of its track; transitions)."""
+
+    def judged(self, hazard: Array, hazard_time_s: Array, violation: NDArray[np.int64],
+               transition: NDArray[np.int64]) -> Measures:
+        """The same CPAs and passing geometry with the hazards the costs count and the codes judged anew."""
+        return Measures(self.cpa_m, self.tcpa_s, self.side_at_cpa, self.crosses_ahead, violation, transition, hazard,
+                        hazard_time_s, self.tail_hazard, self.tail_hazard_time_s, self.aspect_at_cpa_rad)
 
 
 def frozen(*arrays: NDArray) -> tuple[NDArray, ...]:
@@ -212,57 +218,41 @@ def measure(pred: OwnPrediction, targets_north_m: Array, targets_east_m: Array, 
                     tail_hazard_time_s=values[TAIL_TIME_S], aspect_at_cpa_rad=values[ASPECT_RAD])
 
 
-def rejudge(m: Measures, encounter: enc.Encounter, contact_m: Array, course_offsets_rad: Array, params: SbmpcParams,
-            assessed: NDArray[np.bool_], stand_on_stage: NDArray[np.int64],
-            maneuvering: NDArray[np.bool_]) -> Measures:
-    """The measures of the same predictions judged at other Rule 17 stages: new violations and transitions.
-
-    CPA, passing geometry and hazards do not depend on the stages, so they are kept (no second CPA pass); the
-    arguments mean what they mean in :func:`measure`.
-    """
-    codes, = frozen(_rules(m.cpa_m, m.side_at_cpa, m.crosses_ahead, m.aspect_at_cpa_rad, encounter.situation,
-                           encounter.relative_bearing_rad, encounter.aspect_rad, assessed, stand_on_stage,
-                           _f64(contact_m), _f64(course_offsets_rad), maneuvering, float(params.side_deadband_rad)))
-    return replace(m, violation=codes[0], transition=codes[1])
-
-
-def with_port_turns_against(m: Measures, seen: NDArray[np.bool_], situation: NDArray[np.int64],
-                            relative_bearing_rad: Array, course_offsets_rad: Array) -> Measures:
+@njit(cache=True)
+def _port_turns_against(violation: NDArray[np.int64], seen: NDArray[np.bool_], situation: NDArray[np.int64],
+                        relative_bearing_rad: Array, course_offsets_rad: Array) -> None:
     """Port turns towards the ``seen`` targets (hazard-only on a collision course) head-on or on the port side.
 
     A port turn for a head-on vessel (Rule 14(a)) or for a crossing or overtaking vessel on the own port side
     (Rule 17(c)) works against that vessel's own action to starboard whether or not a Rule 7 risk of collision is
     established yet by its time: a target on a collision course (straight-line CPA inside the Rule 7 ring) that some
     candidate brings inside its safety distance is seen by the planner, so these two rules are judged for it too
-    (the other rules wait for the assessment; a clear passing is judged for none).
+    (the other rules wait for the assessment; a clear passing is judged for none). Writes the (k, i) ``violation``
+    codes in place.
     """
-    if not seen.any():
-        return m
-    port_side = relative_bearing_rad < 0.0
-    against = seen & ((situation == enc.HEAD_ON) | ((situation == enc.CROSSING_STAND_ON) & port_side)
-                      | ((situation == enc.OVERTAKEN) & port_side))
-    if not against.any():
-        return m
-    port = (course_offsets_rad < 0.0)[:, None] & against[None, :]
-    violation = np.where(port, VIOLATION_PORT_TURN, m.violation)
-    violation.setflags(write=False)
-    return replace(m, violation=violation)
+    for i in range(seen.shape[0]):
+        sit, port_side = situation[i], relative_bearing_rad[i] < 0.0
+        if seen[i] and (sit == enc.HEAD_ON or ((sit == enc.CROSSING_STAND_ON or sit == enc.OVERTAKEN) and port_side)):
+            for k in range(course_offsets_rad.shape[0]):
+                if course_offsets_rad[k] < 0.0:
+                    violation[k, i] = VIOLATION_PORT_TURN
 
 
-def without_side_switches_far_astern(m: Measures, far: NDArray[np.bool_], situation: NDArray[np.int64]) -> Measures:
+@njit(cache=True)
+def _without_side_switches_far_astern(transition: NDArray[np.int64], far: NDArray[np.bool_],
+                                      situation: NDArray[np.int64]) -> None:
     """Being overtaken, "switching sides" counts only while the overtaker is within the Rule 7 ring d_close,i.
 
     ``far`` (n_targets,) marks the targets outside d_close,i now. Hagen et al. 2018 (the Autosea SB-MPC) enter the
     being-overtaken state, and with it this transition, only for an obstacle within d_close: an alteration across
     the track of a vessel still far astern does not embarrass it (Rule 13 leaves it the whole room to keep out of
-    the way); across its bow once it is close, it does.
+    the way); across its bow once it is close, it does. Writes the (k, i) ``transition`` codes in place.
     """
-    lifted = (far & (situation == enc.OVERTAKEN))[None, :] & (m.transition == TRANSITION_SIDE_SWITCH)
-    if not lifted.any():
-        return m
-    transition = np.where(lifted, NO_TRANSITION, m.transition)
-    transition.setflags(write=False)
-    return replace(m, transition=transition)
+    for i in range(far.shape[0]):
+        if far[i] and situation[i] == enc.OVERTAKEN:
+            for k in range(transition.shape[0]):
+                if transition[k, i] == TRANSITION_SIDE_SWITCH:
+                    transition[k, i] = NO_TRANSITION
 
 
 @njit(cache=True)

@@ -11,7 +11,7 @@ and goes out in the result; parameters are never written to.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
@@ -24,7 +24,7 @@ from colav_explain.planner.cost import Measures
 from colav_explain.planner.encounter import Encounter
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.prediction import OwnPrediction, predict_own, predict_targets
-from colav_explain.sim.guidance import guide
+from colav_explain.sim.guidance import guide_kernel
 from colav_explain.sim.state import Observation, readonly
 
 Array = NDArray[np.float64]
@@ -158,12 +158,19 @@ def _grid(course_offsets_rad: tuple[float, ...], speed_factors: tuple[float, ...
     return readonly(offsets), readonly(factors), int(np.flatnonzero((offsets == 0.0) & (factors == 1.0))[0])
 
 
-@lru_cache(maxsize=64)
-def _leaving(course_offsets_rad: tuple[float, ...], speed_factors: tuple[float, ...], keep: int) -> NDArray[np.bool_]:
-    """(k,) the candidates whose offsets differ from candidate ``keep``'s (read-only, cached: a pure function)."""
-    offsets, factors, _ = _grid(course_offsets_rad, speed_factors)
-    return readonly((offsets != offsets[keep]) | (factors != factors[keep]), bool)
+@lru_cache(maxsize=256)
+def _candidates(course_offsets_rad: tuple[float, ...], speed_factors: tuple[float, ...], course_offset_rad: float,
+                speed_factor: float) -> tuple[Array, Array, int, int, NDArray[np.bool_]]:
+    """The grid (:func:`candidate_grid`), the candidate that keeps course and speed and the ones leaving it.
 
+    Rule 17(a)(i) "keep course and speed": hold the offsets in force (``course_offset_rad``, ``speed_factor``; not on
+    the grid: follow the autopilot, the nominal candidate). Returns offsets, factors, the nominal index, the keeping
+    index and (k,) the candidates whose offsets differ from its (read-only arrays; cached: a pure function).
+    """
+    offsets, factors, nominal = _grid(course_offsets_rad, speed_factors)
+    in_force = _find(offsets, factors, course_offset_rad, speed_factor)
+    keep = nominal if in_force is None else in_force
+    return offsets, factors, nominal, keep, readonly((offsets != offsets[keep]) | (factors != factors[keep]), bool)
 
 @lru_cache(maxsize=64)
 def _all(n: int) -> NDArray[np.bool_]:
@@ -197,36 +204,65 @@ def _choose(total: Array, offsets: Array, factors: Array) -> int:
     return best
 
 
-@dataclass(frozen=True, slots=True, eq=False)
-class _Assessment:
-    """The per-target quantities at the planning time, the planner memory applied (one kernel call)."""
+SITUATION, STAGE, COST_STAGE = range(3)
+"""Rows of the assessment's int block: the situation (a held one kept for a target still in play,
+``PlannerMemory.situations``); the Rule 17 stage per assessed target (``encounter.stand_on_stage``), never going
+back from 17(a)(ii)/(b) once reached (``PlannerMemory.stand_on``); the stage the costs are computed with first:
+17(a)(i) lifted to none when the own ship acts anyway (a give-way duty to an assessed target, or a stand-on target
+past 17(a)(i))."""
+RANGE, BEARING, RELATIVE_BEARING, ASPECT, CPA, TCPA, CONTACT, SAFE, VN, VE = range(10)
+"""Rows of the assessment's float block: the geometry (``encounter._classify_kernel``), the hull-contact distance
+(L_own + L_i) / 2, d_safe,i, and the target velocity north and east (m/s)."""
+PASSED, ASSESSED, KEPT_PASSED, HELD_IN_PLAY, PASSED_CLEAR, MAY_COME_CLOSE = range(6)
+"""Rows of the assessment's flags: passed (the range opening beyond d_safe,i); COLREG-assessed (a Rule 7 risk of
+collision, the range closing and the straight-line track within d_close + (d_safe,i − d_safe) of the own ship within
+``risk_time_s``, or a held situation, within d_init, not passed and, when passed after being in play
+(``PlannerMemory.passed``), a new risk of collision, its track entering d_safe,i itself within ``risk_time_s``, not
+the wider Rule 7 ring, and a situation); a passed target kept from assessment only by that hysteresis (a Rule 7
+risk, but no new one); passed and clear (passed, and when the own ship has slowed below ``SLOWED`` of its route
+speed, also clear at its route speed); in play at the last plan (``PlannerMemory.in_play``) and not passed and
+clear; and, asked for by :func:`is_active` only, some candidate could bring it inside d_safe,i within the horizon
+(a cheap superset: the own ship stays within max(U, U_ref) t of where it is)."""
+HELD_SITUATION, HELD_STAGE, WAS_PASSED, WAS_IN_PLAY = range(4)
+"""Rows of the memory block (:func:`_memory_rows`): the situation code held for each target (−1: none), its Rule 17
+stage held, and 1 for a target passed after being in play, or in play, at the last plan."""
+ANSWERED, HAZARD_ONLY, HOLD_SITUATION, HOLD_STAGE, STAYS_IN_PLAY, STAYS_PASSED = range(6)
+"""Rows of the decision's flags (:func:`_decide_kernel`): the targets that hold the maneuver (assessed or a hazard,
+the tail beyond the horizon included); hazard-only; and those whose situation, Rule 17 stage, in-play and passed
+status go into the memory out."""
 
-    encounter: Encounter
-    """The situations, a held situation kept for a target still in play (``PlannerMemory.situations``)."""
-    contact_m: Array
-    """Hull-contact distance (L_own + L_i) / 2."""
-    safe_m: Array
-    """d_safe,i."""
-    passed: NDArray[np.bool_]
-    """Passed and clear: the range opening beyond d_safe,i."""
-    assessed: NDArray[np.bool_]
-    """COLREG-assessed: a Rule 7 risk of collision (the range closing and the straight-line track within d_close +
-    (d_safe,i − d_safe) of the own ship within ``risk_time_s``) or a held situation, within d_init, not passed
-    and, when passed after being in play (``PlannerMemory.passed``), a new risk of collision (its track entering
-    d_safe,i itself within ``risk_time_s``, not the wider Rule 7 ring), and a situation."""
-    kept_passed: NDArray[np.bool_]
-    """The passed targets kept from assessment only by that hysteresis (a Rule 7 risk, but no new one)."""
-    passed_clear: NDArray[np.bool_]
-    """Passed and clear (:func:`_passed_and_clear`): ``passed``, and when the own ship has slowed, also at its route
-    speed."""
-    held_in_play: NDArray[np.bool_]
-    """In play at the last plan (``PlannerMemory.in_play``) and not yet passed and clear."""
-    stage: NDArray[np.int64]
-    """Rule 17 stage per assessed target (``encounter.stand_on_stage``), never going back from 17(a)(ii)/(b) once
-    reached (``PlannerMemory.stand_on``)."""
-    cost_stage: NDArray[np.int64]
-    """The stage the costs are computed with first: 17(a)(i) lifted to none when the own ship acts anyway (a
-    give-way duty to an assessed target, or a stand-on target past 17(a)(i))."""
+
+@lru_cache(maxsize=64)
+def _no_memory(n: int) -> NDArray[np.int64]:
+    """(4, n) memory rows of a planner that remembers nothing (read-only, cached)."""
+    return readonly(np.array([[-1] * n, [0] * n, [0] * n, [0] * n], dtype=np.int64).reshape(4, n), np.int64)
+
+
+def _memory_rows(memory: PlannerMemory, ids: tuple[str, ...]) -> NDArray[np.int64]:
+    """The planner memory per target, as the (4, n) read-only rows ``HELD_SITUATION`` … ``WAS_IN_PLAY``."""
+    if not (memory.situations or memory.stand_on or memory.passed or memory.in_play):
+        return _no_memory(len(ids))
+    situations, stages = dict(memory.situations), dict(memory.stand_on)
+    passed, in_play = set(memory.passed), set(memory.in_play)
+    return readonly(np.array([[situations.get(tid, -1) for tid in ids], [stages.get(tid, 0) for tid in ids],
+                              [tid in passed for tid in ids], [tid in in_play for tid in ids]],
+                             dtype=np.int64).reshape(4, len(ids)), np.int64)
+
+
+@lru_cache(maxsize=16)
+def _packed(params: SbmpcParams) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """The parameters of :func:`_assess_kernel` and of :func:`_decide_kernel`, as float tuples.
+
+    Cached: a pure function of the frozen parameters (numba takes a tuple of floats cheaply).
+    """
+    p = params
+    assess = (p.d_safe_m, p.target_domain_lengths, p.d_close_m, p.risk_time_s, p.d_init_m, p.moving_speed_mps,
+              p.head_on_angle_rad, p.overtaking_angle_rad, p.stand_on_may_act_tcpa_s, p.stand_on_must_act_tcpa_s,
+              p.horizon_s, p.prediction_step_s)
+    decide = (p.kappa, p.kappa_against, p.kappa_tc, p.k_p, p.k_chi_starboard, p.k_chi_port, p.k_dp,
+              p.k_dchi_starboard, p.k_dchi_port, p.min_alteration_rad, p.switch_cost, p.recent_switch_cost,
+              p.side_deadband_rad, p.d_close_m, p.d_safe_m)
+    return tuple(float(v) for v in assess), tuple(float(v) for v in decide)
 
 
 @njit(cache=True)
@@ -240,32 +276,38 @@ def _entry_time_s(range_m: float, cpa_m: float, tcpa_s: float, speed_mps: float,
 
 
 @njit(cache=True)
-def _assess_kernel(own_north_m: float, own_east_m: float, own_course_rad: float, own_speed_mps: float,
-                   own_vn_mps: float, own_ve_mps: float, own_length_m: float, north_m: Array, east_m: Array,
-                   course_rad: Array, speed_mps: Array, vn_mps: Array, ve_mps: Array, length_m: Array,
-                   held_situation: NDArray[np.int64], held_stage: NDArray[np.int64], was_passed: NDArray[np.bool_],
-                   was_in_play: NDArray[np.bool_], d_safe_m: float, domain_lengths: float, d_close_m: float,
-                   risk_time_s: float, d_init_m: float, moving_speed_mps: float, head_on_angle_rad: float,
-                   overtaking_angle_rad: float, may_act_s: float,
-                   must_act_s: float) -> tuple[NDArray[np.int64], Array, Array, NDArray[np.bool_]]:
-    """The rows of :class:`_Assessment` for every target (``held_situation`` −1: none held).
+def _assess_kernel(own: tuple[float, float, float, float, float, float, float, float], leg: int, legs: Array,
+                   north_m: Array, east_m: Array, course_rad: Array, speed_mps: Array, length_m: Array,
+                   memory: NDArray[np.int64], limits: tuple[float, ...],
+                   reach: bool) -> tuple[NDArray[np.int64], Array, NDArray[np.bool_], float, int, bool]:
+    """Classify every target, measure its distances and apply the planner memory: the rows of the three blocks.
 
-    Returns the (3, n) situation, stage and costed stage codes, the (6, n) geometry
-    (``encounter._classify_kernel``), the (2, n) contact distance and d_safe,i, and the (4, n) passed, assessed,
-    kept-passed and held-in-play flags.
+    ``own``: north, east (m), course (rad), speed (m/s), length (m), route speed (m/s), lookahead Δ and acceptance
+    radius (m) of the route ``legs``, ``leg`` the active one; ``memory`` the rows of :func:`_memory_rows`;
+    ``limits`` as :func:`_packed` gives them; ``reach``: also the row ``MAY_COME_CLOSE``. Returns the (3, n) int,
+    (10, n) float and (6, n) flag blocks, the autopilot's (LOS) course reference (rad) and active leg, and whether
+    some target is assessed, kept from assessment by the memory, held in play or may come close.
     """
+    own_north_m, own_east_m, own_course_rad, own_speed_mps, own_length_m, route_speed_mps, lookahead_m, \
+        acceptance_m = own
+    d_safe_m, domain_lengths, d_close_m, risk_time_s, d_init_m, moving_speed_mps, head_on_angle_rad, \
+        overtaking_angle_rad, may_act_s, must_act_s, horizon_s, step_s = limits
+    n = north_m.shape[0]
+    values = np.empty((10, n))
+    codes = np.empty((3, n), dtype=np.int64)
+    flags = np.zeros((6, n), dtype=np.bool_)
+    own_vn_mps, own_ve_mps = own_speed_mps * np.cos(own_course_rad), own_speed_mps * np.sin(own_course_rad)
+    for i in range(n):
+        values[VN, i], values[VE, i] = speed_mps[i] * np.cos(course_rad[i]), speed_mps[i] * np.sin(course_rad[i])
     situation, geometry = enc._classify_kernel(own_north_m, own_east_m, own_course_rad, own_speed_mps, north_m, east_m,
                                                course_rad, speed_mps, moving_speed_mps, head_on_angle_rad,
                                                overtaking_angle_rad)
-    n = north_m.shape[0]
-    codes = np.empty((3, n), dtype=np.int64)
-    rings = np.empty((2, n))
-    flags = np.empty((4, n), dtype=np.bool_)
+    values[:6] = geometry
     for i in range(n):
         rng, cpa, tcpa = geometry[0, i], geometry[4, i], geometry[5, i]
         contact = 0.5 * (own_length_m + length_m[i])
         safe = max(d_safe_m, domain_lengths * length_m[i]) + contact
-        dvn, dve = vn_mps[i] - own_vn_mps, ve_mps[i] - own_ve_mps
+        dvn, dve = values[VN, i] - own_vn_mps, values[VE, i] - own_ve_mps
         speed = max(np.hypot(dvn, dve), 1e-9)
         entry = _entry_time_s(rng, cpa, tcpa, speed, safe)
         risk_entry = _entry_time_s(rng, cpa, tcpa, speed, safe + d_close_m - d_safe_m)
@@ -275,114 +317,95 @@ def _assess_kernel(own_north_m: float, own_east_m: float, own_course_rad: float,
         # situation hysteresis: a target passed after being in play needs a new risk of collision (its track
         # entering d_safe,i itself, not the wider Rule 7 ring) to be assessed again
         new_risk = tcpa > 0.0 and entry <= risk_time_s + enc.TIE_S
-        held = held_situation[i]
-        candidate = near and (risk or held >= 0) and (not was_passed[i] or new_risk)
+        held = memory[HELD_SITUATION, i]
+        was_passed = memory[WAS_PASSED, i] != 0
+        candidate = near and (risk or held >= 0) and (not was_passed or new_risk)
         code = situation[i]
         if candidate and held > 0:
             code = held
         assessed = candidate and code != enc.NONE
         stage = enc.stand_on_stage(code if assessed else enc.NONE, cpa, entry, safe, may_act_s, must_act_s)
         if stage != enc.STAND_ON_NONE:
-            stage = max(stage, held_stage[i])
-        codes[0, i], codes[1, i] = code, stage
-        rings[0, i], rings[1, i] = contact, safe
-        flags[0, i], flags[1, i] = passed, assessed
-        flags[2, i] = near and risk and was_passed[i] and not new_risk
-        flags[3, i] = was_in_play[i] and not passed
+            stage = max(stage, memory[HELD_STAGE, i])
+        codes[SITUATION, i], codes[STAGE, i] = code, stage
+        values[CONTACT, i], values[SAFE, i] = contact, safe
+        flags[PASSED, i], flags[ASSESSED, i] = passed, assessed
+        flags[KEPT_PASSED, i] = near and risk and was_passed and not new_risk
+        flags[HELD_IN_PLAY, i] = memory[WAS_IN_PLAY, i] != 0 and not passed
     # Rule 17(a)(i) binds only while the own ship is stand-on to every target it answers: a give-way duty to
     # another assessed target or a stand-on target past 17(a)(i) means it acts anyway (it still must not turn to
     # port for a port-side vessel, Rule 17(c)); then every target's full hazard counts
     acting = False
     for i in range(n):
-        code = codes[0, i]
+        code = codes[SITUATION, i]
         give_way = code == enc.HEAD_ON or code == enc.OVERTAKING or code == enc.CROSSING_GIVE_WAY
-        acting = acting or (flags[1, i] and give_way) or codes[1, i] > enc.STAND_ON_KEEP
+        acting = acting or (flags[ASSESSED, i] and give_way) or codes[STAGE, i] > enc.STAND_ON_KEEP
     for i in range(n):
-        codes[2, i] = enc.STAND_ON_NONE if acting and codes[1, i] == enc.STAND_ON_KEEP else codes[1, i]
-    return codes, geometry, rings, flags
+        codes[COST_STAGE, i] = enc.STAND_ON_NONE if acting and codes[STAGE, i] == enc.STAND_ON_KEEP else codes[STAGE, i]
+    course_ref_rad, leg = guide_kernel(legs, lookahead_m, acceptance_m, own_north_m, own_east_m, leg)
+    # passed and clear: below SLOWED of the route speed, the straight-line track of the own ship from here on the
+    # autopilot's course at U_ref must not bring the target inside d_safe,i within risk_time_s (the return test of
+    # the prediction, item 10 of docs/planner.md): a slower vessel ahead whose range opens only because the own ship
+    # has stopped is not passed (Rule 13(d): "finally past and clear"); it stays in play
+    slowed = not own_speed_mps >= SLOWED * route_speed_mps
+    back_vn_mps, back_ve_mps = route_speed_mps * np.cos(course_ref_rad), route_speed_mps * np.sin(course_ref_rad)
+    for i in range(n):
+        clear = True
+        if slowed and flags[PASSED, i]:
+            wn, we = values[VN, i] - back_vn_mps, values[VE, i] - back_ve_mps
+            pn, pe = north_m[i] - own_north_m, east_m[i] - own_east_m
+            w2 = wn * wn + we * we
+            t = min(max(-(pn * wn + pe * we) / max(w2, 1e-12), 0.0), risk_time_s)
+            clear = np.hypot(pn + wn * t, pe + we * t) > values[SAFE, i]
+        flags[PASSED_CLEAR, i] = flags[PASSED, i] and clear
+        flags[HELD_IN_PLAY, i] = flags[HELD_IN_PLAY, i] or (memory[WAS_IN_PLAY, i] != 0 and flags[PASSED, i]
+                                                            and not clear)
+    may_act = False
+    if reach:
+        # a target that never comes within d_safe,i of the disc the own ship can reach cannot be a hazard
+        # (speed commands are at most U_ref), on 61 times over the horizon
+        rate_mps, lead_m = 1.05 * max(own_speed_mps, route_speed_mps), step_s * own_speed_mps
+        for i in range(n):
+            for j in range(61):
+                t = horizon_s if j == 60 else j * (horizon_s / 60)
+                dn = (north_m[i] + values[VN, i] * t) - own_north_m
+                de = (east_m[i] + values[VE, i] * t) - own_east_m
+                if np.hypot(dn, de) - (rate_mps * t + lead_m) < values[SAFE, i]:
+                    flags[MAY_COME_CLOSE, i] = True
+                    break
+            may_act = may_act or flags[ASSESSED, i] or flags[KEPT_PASSED, i] or flags[HELD_IN_PLAY, i] \
+                or flags[MAY_COME_CLOSE, i]
+    return codes, values, flags, course_ref_rad, leg, may_act
 
 
-def _assess(observation: Observation, memory: PlannerMemory, params: SbmpcParams, vn_mps: Array,
-            ve_mps: Array) -> _Assessment:
-    """Classify every target, measure its distances and apply the planner memory (one compiled call).
+def _assess(observation: Observation, memory: PlannerMemory, limits: tuple[float, ...],
+            reach: bool = False) -> tuple[NDArray[np.int64], Array, NDArray[np.bool_], float, int, bool]:
+    """:func:`_assess_kernel` for this observation and memory (one compiled call); the blocks made read-only.
 
     d_safe,i = max(d_safe, target_domain_lengths L_i) + (L_own + L_i) / 2: the clearance between hull ends is
     the own ship's safety distance, or the target's own domain abeam when that is larger (a big ship). The
     action points of Rule 17 are times before the straight-line track enters d_safe,i (not before the CPA): a
     slow overtaker, or a big target with a large domain, is inside the own ship's safety distance long before
-    its CPA. ``vn_mps``, ``ve_mps``: the targets' velocities (``TargetStates.velocity``).
+    its CPA.
     """
     own, tg = observation.own, observation.targets
-    own_vn, own_ve = own.speed_mps * np.cos(own.course_rad), own.speed_mps * np.sin(own.course_rad)
-    situations, stages = dict(memory.situations), dict(memory.stand_on)
-    passed, in_play = set(memory.passed), set(memory.in_play)
-    was_in_play = np.array([tid in in_play for tid in tg.ids], dtype=np.bool_)
-
-    def f64(a: Array) -> Array:
-        return np.ascontiguousarray(a, dtype=np.float64)
-
-    codes, geometry, rings, flags = _assess_kernel(
-        float(own.north_m), float(own.east_m), float(own.course_rad), float(own.speed_mps), float(own_vn),
-        float(own_ve), float(own.model.length_m), f64(tg.north_m), f64(tg.east_m), f64(tg.course_rad),
-        f64(tg.speed_mps), f64(vn_mps), f64(ve_mps), f64(tg.length_m),
-        np.array([situations.get(tid, -1) for tid in tg.ids], dtype=np.int64),
-        np.array([stages.get(tid, 0) for tid in tg.ids], dtype=np.int64),
-        np.array([tid in passed for tid in tg.ids], dtype=np.bool_),
-        was_in_play, float(params.d_safe_m),
-        float(params.target_domain_lengths), float(params.d_close_m), float(params.risk_time_s),
-        float(params.d_init_m), float(params.moving_speed_mps), float(params.head_on_angle_rad),
-        float(params.overtaking_angle_rad), float(params.stand_on_may_act_tcpa_s),
-        float(params.stand_on_must_act_tcpa_s))
-    costs.frozen(codes, geometry, rings, flags)
-    rng, brg, rel, aspect, cpa, tcpa = geometry
-    passed_now, held_in_play = flags[0], flags[3]
-    passed_clear = _passed_and_clear(observation, passed_now, rings[1], vn_mps, ve_mps, params)
-    if passed_clear is not passed_now:  # a target passed only because the own ship slowed stays in play
-        held_in_play = readonly(held_in_play | (was_in_play & passed_now & ~passed_clear), bool)
-    return _Assessment(Encounter(codes[0], rng, brg, rel, aspect, cpa, tcpa), rings[0], rings[1], passed_now, flags[1],
-                       flags[2], passed_clear, held_in_play, codes[1], codes[2])
+    route = own.route
+    codes, values, flags, course_ref_rad, leg, may_act = _assess_kernel(
+        (float(own.north_m), float(own.east_m), float(own.course_rad), float(own.speed_mps),
+         float(own.model.length_m), float(route.speed_mps), float(route.lookahead_m),
+         float(route.acceptance_radius_m)), int(own.leg_index), route.legs, _f64(tg.north_m), _f64(tg.east_m),
+        _f64(tg.course_rad), _f64(tg.speed_mps), _f64(tg.length_m), _memory_rows(memory, tg.ids), limits, reach)
+    costs.frozen(codes, values, flags)
+    return codes, values, flags, course_ref_rad, leg, may_act
 
 
-def _passed_and_clear(observation: Observation, passed: NDArray[np.bool_], safe_m: Array, vn_mps: Array,
-                      ve_mps: Array, params: SbmpcParams) -> NDArray[np.bool_]:
-    """Passed (range opening beyond d_safe,i) and clear; when the own ship has slowed, also at its route speed.
-
-    Below ``SLOWED`` of the route speed, the straight-line track of the own ship from here on the autopilot's course
-    at U_ref must not bring the target inside d_safe,i within ``risk_time_s`` (the return test of the prediction,
-    item 10 of docs/planner.md): a slower vessel ahead whose range opens only because the own ship has stopped is
-    not passed (Rule 13(d): "finally past and clear"). Returns ``passed`` itself when nothing changes.
-    """
-    own, tg = observation.own, observation.targets
-    if not passed.any() or own.speed_mps >= SLOWED * own.route.speed_mps:
-        return passed
-    course_ref, _ = guide(own.route, own.north_m, own.east_m, own.leg_index)
-    wn = vn_mps - own.route.speed_mps * math.cos(float(course_ref))
-    we = ve_mps - own.route.speed_mps * math.sin(float(course_ref))
-    pn, pe = tg.north_m - own.north_m, tg.east_m - own.east_m
-    w2 = wn * wn + we * we
-    t = np.clip(-(pn * wn + pe * we) / np.maximum(w2, 1e-12), 0.0, params.risk_time_s)
-    clear = np.hypot(pn + wn * t, pe + we * t) > safe_m
-    return readonly(passed & clear, bool)
+def _f64(a: Array) -> Array:
+    return np.ascontiguousarray(a, dtype=np.float64)
 
 
 def _recent_change(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -> bool:
     """Whether the offsets in force were changed less than ``hold_s`` ago (the planner stays active meanwhile)."""
     return observation.time_s - memory.changed_at_s < params.hold_s - 1e-9
-
-
-def _may_come_close(observation: Observation, params: SbmpcParams, safe: Array) -> NDArray[np.bool_]:
-    """Targets that some candidate could bring inside d_safe,i within the horizon (a cheap superset).
-
-    The own ship stays within max(U, U_ref) t of where it is (speed commands are at most U_ref); a target
-    that never comes that close cannot be a hazard for any candidate.
-    """
-    own, tg = observation.own, observation.targets
-    t = np.linspace(0.0, params.horizon_s, 61)
-    vn, ve = tg.velocity()
-    reach = 1.05 * max(own.speed_mps, own.route.speed_mps) * t + params.prediction_step_s * own.speed_mps
-    dn = tg.north_m[:, None] + vn[:, None] * t[None, :] - own.north_m
-    de = tg.east_m[:, None] + ve[:, None] * t[None, :] - own.east_m
-    return np.asarray((np.hypot(dn, de) - reach[None, :] < safe[:, None]).any(axis=1), dtype=bool)
 
 
 def is_active(observation: Observation, params: SbmpcParams, memory: PlannerMemory | None = None) -> bool:
@@ -391,10 +414,10 @@ def is_active(observation: Observation, params: SbmpcParams, memory: PlannerMemo
     When this is False, :func:`plan` is inactive too and chooses the nominal candidate (a superset test).
     """
     memory = memory or NOMINAL_MEMORY
-    a = _assess(observation, memory, params, *observation.targets.velocity())
     # a passed target kept from assessment only by the memory keeps the planner running, so the memory is kept
-    return bool(a.assessed.any() or a.kept_passed.any() or _recent_change(observation, memory, params)
-                or a.held_in_play.any() or _may_come_close(observation, params, a.safe_m).any())
+    return bool(_assess(observation, memory, _packed(params)[0], True)[5]) or _recent_change(observation, memory,
+                                                                                             params)
+
 
 
 @njit(cache=True)
@@ -451,112 +474,159 @@ def _judge_hazards(hazard: Array, hazard_time_s: Array, tail_hazard: Array, tail
     return out, flags
 
 
-def _judged(m: Measures, in_play: NDArray[np.bool_], stand_on_keep: NDArray[np.bool_],
-            keep_index: int) -> tuple[Measures, NDArray[np.bool_], NDArray[np.bool_]]:
-    """The measures with the hazards the costs count (:func:`_judge_hazards`) and its two flags per target."""
-    block, flags = costs.frozen(*_judge_hazards(m.hazard, m.hazard_time_s, m.tail_hazard, m.tail_hazard_time_s,
-                                                in_play, stand_on_keep, keep_index))
-    return replace(m, hazard=block[0], hazard_time_s=block[1]), flags[0], flags[1]
+
+@njit(cache=True)
+def _decide_kernel(hazard: Array, hazard_time_s: Array, tail_hazard: Array, tail_time_s: Array, cpa_m: Array,
+                   side_at_cpa: NDArray[np.int64], crosses_ahead: NDArray[np.bool_], aspect_at_cpa_rad: Array,
+                   violation: NDArray[np.int64], transition: NDArray[np.int64], codes: NDArray[np.int64],
+                   values: Array, flags: NDArray[np.bool_], memory: NDArray[np.int64], course_offsets_rad: Array,
+                   speed_factors: Array, maneuvering: NDArray[np.bool_], keep_index: int,
+                   last: tuple[float, float], recent: bool, weights: tuple[float, ...]
+                   ) -> tuple[bool, int, bool, NDArray[np.bool_], NDArray[np.int64], Array, NDArray[np.int64], Array]:
+    """From the measures (``cost.measure``) to the choice, in one call (items 14–21 of docs/planner.md).
+
+    1. The targets that hold the maneuver (``ANSWERED``): every target in play, the ones seen only through the tail
+       beyond the horizon included (they are in play at the next plan, and a maneuver that returned before them
+       would be dropped then). Returns ``again`` when some of them are not assessed: hazard-only targets also hold
+       the maneuver until they are passed, so the caller rolls out again and calls this once more (then ignoring it).
+    2. The hazards the costs count (:func:`_judge_hazards`); when Rule 17(a)(i) turns out not to bind because keeping
+       course and speed runs into another target's hazard (the own ship acts anyway), 17(a)(i) is lifted to none and
+       the same predictions and CPAs are judged again (``cost._rules``: only the violations and transitions change).
+    3. Port turns towards hazard-only targets on a collision course (straight-line CPA inside the Rule 7 ring
+       d_close,i that only the time window keeps from assessment; Rule 14(a), 17(c); ``cost._port_turns_against``),
+       and no "switching sides" with an overtaker outside d_close,i (``cost._without_side_switches_far_astern``).
+    4. Active when a target is assessed or hazard-only or the last change is recent (``last`` are the memory's
+       offsets, ``recent`` that test); while a maneuver is in force, leaving it pays the switching cost, not at the
+       plan where a speed reduction is released (Rule 8(e): a target in play first passed and clear, the next action
+       chosen afresh). The seven terms (``cost._terms_kernel``) and the cheapest candidate (:func:`_choose`).
+
+    ``codes``, ``values``, ``flags`` are :func:`_assess_kernel`'s blocks, ``memory`` :func:`_memory_rows`,
+    ``weights`` :func:`_packed`'s. Returns ``again``, the chosen index, ``active``, the (6, n) flags ``ANSWERED`` …
+    ``STAYS_PASSED``, the (n,) costed Rule 17 stages, the (2, k, n) counted hazards and their times, the (2, k, n)
+    violation and transition codes and the (8, k) terms and total.
+    """
+    kappa, kappa_against, kappa_tc, k_p, k_chi_starboard, k_chi_port, k_dp, k_dchi_starboard, k_dchi_port, \
+        min_alteration_rad, switch_cost, recent_switch_cost, band, d_close_m, d_safe_m = weights
+    n_cand, n = hazard.shape
+    situation, stage, assessed, held_in_play = codes[SITUATION], codes[STAGE], flags[ASSESSED], flags[HELD_IN_PLAY]
+    out = np.zeros((6, n), dtype=np.bool_)
+    hazards = held_in_play.copy()
+    for i in range(n):
+        for k in range(n_cand):
+            hazards[i] = hazards[i] or hazard[k, i] > 0.0
+    if (assessed | hazards).any():
+        for i in range(n):
+            for k in range(n_cand):
+                hazards[i] = hazards[i] or tail_hazard[k, i] > 0.0
+    out[ANSWERED] = assessed | hazards
+    again = (hazards & ~assessed).any()
+    # once the planner acts, it weighs every target's whole passing, the tail included
+    in_play = assessed | held_in_play
+    cost_stage = codes[COST_STAGE].copy()
+    keeping = cost_stage == enc.STAND_ON_KEEP  # none when the own ship acts anyway
+    judged, counted = _judge_hazards(hazard, hazard_time_s, tail_hazard, tail_time_s, in_play, keeping, keep_index)
+    rules = np.empty((2, n_cand, n), dtype=np.int64)
+    rules[0], rules[1] = violation, transition
+    if keeping.any() and (counted[1] & ~keeping).any():
+        for i in range(n):
+            cost_stage[i] = enc.STAND_ON_NONE if stage[i] == enc.STAND_ON_KEEP else stage[i]
+        rules = costs._rules(cpa_m, side_at_cpa, crosses_ahead, aspect_at_cpa_rad, situation,
+                             values[RELATIVE_BEARING], values[ASPECT], assessed, cost_stage, values[CONTACT],
+                             course_offsets_rad, maneuvering, band)
+        judged, counted = _judge_hazards(hazard, hazard_time_s, tail_hazard, tail_time_s, in_play,
+                                         cost_stage == enc.STAND_ON_KEEP, keep_index)
+    out[HAZARD_ONLY] = ~assessed & counted[0]
+    any_hazard_only = out[HAZARD_ONLY].any()
+    far, on_course = np.empty(n, dtype=np.bool_), np.empty(n, dtype=np.bool_)
+    for i in range(n):
+        ring_m = values[SAFE, i] + d_close_m - d_safe_m
+        on_course[i] = out[HAZARD_ONLY, i] and values[CPA, i] < ring_m
+        far[i] = values[RANGE, i] >= ring_m
+    if any_hazard_only:
+        costs._port_turns_against(rules[0], on_course, situation, values[RELATIVE_BEARING], course_offsets_rad)
+    costs._without_side_switches_far_astern(rules[1], far, situation)
+    active = assessed.any() or any_hazard_only or recent
+    last_offset_rad, last_factor = last if active else (0.0, 1.0)
+    in_force = active and (last_offset_rad != 0.0 or last_factor != 1.0 or recent)
+    released = False
+    if last_factor < 1.0:
+        for i in range(n):
+            released = released or (flags[PASSED_CLEAR, i] and memory[WAS_IN_PLAY, i] != 0
+                                    and memory[WAS_PASSED, i] == 0)
+    switch = recent_switch_cost if recent else (0.0 if released else switch_cost)
+    terms = costs._terms_kernel(judged[0], rules[0], rules[1], situation, course_offsets_rad, speed_factors,
+                                last_offset_rad, last_factor, switch if in_force else 0.0, kappa, kappa_against,
+                                kappa_tc, k_p, k_chi_starboard, k_chi_port, k_dp, k_dchi_starboard, k_dchi_port,
+                                min_alteration_rad, switch_cost)
+    for i in range(n):
+        a = assessed[i]
+        out[HOLD_SITUATION, i] = a and situation[i] != enc.NONE
+        out[HOLD_STAGE, i] = a and stage[i] > enc.STAND_ON_KEEP
+        out[STAYS_IN_PLAY, i] = a or out[HAZARD_ONLY, i]
+        # passed after being in play (or passed before and not assessed again); kept through an inactive plan
+        out[STAYS_PASSED, i] = not a and (memory[WAS_PASSED, i] != 0 or (flags[PASSED_CLEAR, i] and (
+            memory[WAS_IN_PLAY, i] != 0 or memory[HELD_SITUATION, i] >= 0)))
+    return again, _choose(terms[7], course_offsets_rad, speed_factors), active, out, cost_stage, judged, rules, terms
 
 
 def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -> PlanResult:
-    """Evaluate every candidate behaviour and choose the cheapest (see module docstring)."""
+    """Evaluate every candidate behaviour and choose the cheapest (see module docstring).
+
+    Three compiled steps: the assessment (:func:`_assess_kernel`), the predictions and their measures
+    (``predict_own``, ``predict_targets``, ``cost.measure``), the decision (:func:`_decide_kernel`); the rollout and
+    the measures are repeated when hazard-only targets hold the maneuver too.
+    """
     own, tg = observation.own, observation.targets
-    vn, ve = tg.velocity()
-    assessment = _assess(observation, memory, params, vn, ve)
-    contact, safe = assessment.contact_m, assessment.safe_m
-    encounter, assessed, stage = assessment.encounter, assessment.assessed, assessment.stage
-    offsets, factors, nominal = candidate_grid(params)
-    # Rule 17(a)(i) "keep course and speed": hold the offsets in force (none: follow the autopilot, the route and
-    # its speed); a maneuver already under way for another target is kept, not dropped towards the give-way vessel
-    in_force_index = _find(offsets, factors, memory.course_offset_rad, memory.speed_factor)
-    keep = nominal if in_force_index is None else in_force_index
-    maneuvering = _leaving(params.course_offsets_rad, params.speed_factors, keep)
-    course_ref, leg_array = guide(own.route, own.north_m, own.east_m, own.leg_index)
-    leg = int(leg_array)
-    everyone = _all(tg.count)
+    limits, weights = _packed(params)
+    codes, values, flags, course_ref_rad, leg, _ = _assess(observation, memory, limits)
+    rows = _memory_rows(memory, tg.ids)
+    offsets, factors, nominal, keep, maneuvering = _candidates(params.course_offsets_rad, params.speed_factors,
+                                                               memory.course_offset_rad, memory.speed_factor)
+    vn, ve, safe, contact = values[VN], values[VE], values[SAFE], values[CONTACT]
+    encounter = Encounter(codes[SITUATION], *values[:CONTACT])
+    assessed, cost_stage, everyone = flags[ASSESSED], codes[COST_STAGE], _all(tg.count)
+    recent = _recent_change(observation, memory, params)
+    last = (float(memory.course_offset_rad), float(memory.speed_factor))
 
     def predict(answered: NDArray[np.bool_], earlier: OwnPrediction | None = None) -> OwnPrediction:
         # the offset is held until the answered targets are passed along each candidate's prediction
         return predict_own(own.north_m, own.east_m, own.course_rad, own.speed_mps, leg, own.route, own.model,
                            offsets, factors, tg.north_m, tg.east_m, vn, ve, safe, params, answered, earlier)
 
-    def measured(cost_stage: NDArray[np.int64]) -> Measures:
-        return costs.measure(pred, tn, te, vn, ve, tg.course_rad, safe, contact, everyone, encounter, own.course_rad,
-                             offsets, params, assessed, cost_stage, maneuvering, own.route.speed_mps)
+    def decided(pred: OwnPrediction) -> tuple[Measures, tuple]:
+        m = costs.measure(pred, tn, te, vn, ve, tg.course_rad, safe, contact, everyone, encounter, own.course_rad,
+                          offsets, params, assessed, cost_stage, maneuvering, own.route.speed_mps)
+        return m, _decide_kernel(m.hazard, m.hazard_time_s, m.tail_hazard, m.tail_hazard_time_s, m.cpa_m,
+                                 m.side_at_cpa, m.crosses_ahead, m.aspect_at_cpa_rad, m.violation, m.transition,
+                                 codes, values, flags, rows, offsets, factors, maneuvering, keep, last, recent,
+                                 weights)
 
-    # Rule 17(a)(i) binds only while the own ship is stand-on to every target it answers (_assess_kernel); a hazard
-    # from another target that keeping course and speed runs into means it acts anyway too (below)
-    cost_stage = assessment.cost_stage
-    held_in_play = assessment.held_in_play
     pred = predict(assessed)
-    tn, te = predict_targets(tg.north_m, tg.east_m, vn, ve, pred.time_s)
-    tn.setflags(write=False)
-    te.setflags(write=False)
-    m = measured(cost_stage)
-    # every target in play holds the maneuver, the ones seen only through the tail beyond the horizon included: they
-    # are in play at the next plan (memory), and a maneuver that returned before them would be dropped then
-    seen = (m.hazard > 0.0).any(axis=0)
-    hazards = seen | held_in_play
-    if (assessed | hazards).any():
-        hazards = hazards | (m.tail_hazard > 0.0).any(axis=0)
-    if (hazards & ~assessed).any():  # hazard-only targets also hold the maneuver until they are passed
-        pred = predict(assessed | hazards, pred)
-        m = measured(cost_stage)
-    # once the planner acts, it weighs every target's whole passing, the tail included
-    in_play = assessed | held_in_play
-    keeping = cost_stage == enc.STAND_ON_KEEP  # none when the own ship acts anyway
-    judged, counted, kept_into = _judged(m, in_play, keeping, keep)
-    if keeping.any() and (kept_into & ~keeping).any():
-        cost_stage = readonly(np.where(stage == enc.STAND_ON_KEEP, enc.STAND_ON_NONE, stage), np.int64)
-        # the same predictions and CPAs judged again: only the violations and transitions change
-        judged, counted, _ = _judged(costs.rejudge(m, encounter, contact, offsets, params, assessed, cost_stage,
-                                                   maneuvering), in_play, cost_stage == enc.STAND_ON_KEEP, keep)
-    m = judged
-    hazard_only = readonly(~assessed & counted, bool)
-    # a hazard-only target on a collision course (straight-line CPA inside the Rule 7 ring d_close,i) that only the
-    # time window keeps from assessment: a port turn towards it is judged (Rule 14(a), 17(c)); a clear passing is not
-    any_hazard_only = bool(hazard_only.any())
-    if any_hazard_only:
-        on_course = hazard_only & (encounter.cpa_m < safe + params.d_close_m - params.d_safe_m)
-        m = costs.with_port_turns_against(m, on_course, encounter.situation, encounter.relative_bearing_rad, offsets)
-    m = costs.without_side_switches_far_astern(m, encounter.range_m >= safe + params.d_close_m - params.d_safe_m,
-                                               encounter.situation)
-    recent = _recent_change(observation, memory, params)
-    active = bool(assessed.any() or any_hazard_only or recent)
+    tn, te = costs.frozen(*predict_targets(tg.north_m, tg.east_m, vn, ve, pred.time_s))
+    m, decision = decided(pred)
+    if decision[0]:  # hazard-only targets also hold the maneuver until they are passed
+        pred = predict(decision[3][ANSWERED], pred)
+        m, decision = decided(pred)
+    _, chosen, active, out, costed_stage, judged, rules, terms = decision
+    costs.frozen(out, costed_stage, judged, rules, terms)
     memory_in = memory if active else NOMINAL_MEMORY
-    in_force = active and (memory_in.course_offset_rad != 0.0 or memory_in.speed_factor != 1.0 or recent)
-    passed_clear = assessment.passed_clear
-    # Rule 8(e): a speed reduction is kept only while necessary; at the plan where a target in play is first passed
-    # and clear, the next action (resuming speed, with an alteration if another vessel needs one) is chosen afresh
-    released = memory_in.speed_factor < 1.0 and any(g and tid in memory.in_play and tid not in memory.passed
-                                                     for tid, g in zip(tg.ids, passed_clear.tolist(), strict=True))
-    switch = params.recent_switch_cost if recent else (0.0 if released else params.switch_cost)
-    terms, total = costs.cost_terms(m, encounter.situation, offsets, factors, params, memory_in.course_offset_rad,
-                                    memory_in.speed_factor, switch if in_force else 0.0)
-    chosen = _choose(total, offsets, factors)
-    ids, situations, stages = tg.ids, encounter.situation.tolist(), stage.tolist()
-    assessed_list, hazard_only_list, passed_now = assessed.tolist(), hazard_only.tolist(), passed_clear.tolist()
-    held = tuple((tid, code) for tid, code, a in zip(ids, situations, assessed_list, strict=True) if a and code)
-    held_stages = tuple((tid, s) for tid, s, a in zip(ids, stages, assessed_list, strict=True)
-                        if a and s > enc.STAND_ON_KEEP)
+    ids, situations, stages = tg.ids, codes[SITUATION].tolist(), codes[STAGE].tolist()
+    hold_situation, hold_stage, stays_in_play, stays_passed = out[HOLD_SITUATION:].tolist()
+    held = tuple((tid, code) for tid, code, f in zip(ids, situations, hold_situation, strict=True) if f)
+    held_stages = tuple((tid, s) for tid, s, f in zip(ids, stages, hold_stage, strict=True) if f)
     # a change from the offsets in force, the return to the route at an inactive plan included (the hold time then
     # runs from the return, so a new maneuver does not follow it within hold_s unless collision-grade)
     chosen_offset, chosen_factor = float(offsets[chosen]), float(factors[chosen])
     changed = chosen_offset != memory.course_offset_rad or chosen_factor != memory.speed_factor
-    # passed after being in play (or passed before and not assessed again); kept through an inactive plan
-    was_in_play = set(memory.in_play) | set(dict(memory.situations))
-    passed = tuple(tid for tid, a, g in zip(ids, assessed_list, passed_now, strict=True)
-                   if not a and (tid in memory.passed or (g and tid in was_in_play)))
     memory_out = PlannerMemory(chosen_offset, chosen_factor, held, held_stages,
                                observation.time_s if changed else memory_in.changed_at_s,
-                               tuple(tid for tid, a, h in zip(ids, assessed_list, hazard_only_list, strict=True)
-                                     if a or h), passed)
+                               tuple(tid for tid, f in zip(ids, stays_in_play, strict=True) if f),
+                               tuple(tid for tid, f in zip(ids, stays_passed, strict=True) if f))
     return PlanResult(
-        observation=observation, params=params, active=active, assessed=assessed, hazard_only=hazard_only,
-        stand_on_stage=stage, costed_stand_on_stage=cost_stage,
-        course_ref_rad=float(course_ref),
-        speed_ref_mps=own.route.speed_mps, course_offsets_rad=offsets, speed_factors=factors, costs=terms,
-        total_cost=total, chosen_index=chosen, nominal_index=nominal, encounter=encounter, safe_distance_m=safe,
-        measures=m, prediction=pred, targets_north_m=tn, targets_east_m=te, memory_in=memory_in,
-        memory_out=memory_out)
+        observation=observation, params=params, active=active, assessed=assessed, hazard_only=out[HAZARD_ONLY],
+        stand_on_stage=codes[STAGE], costed_stand_on_stage=costed_stage, course_ref_rad=float(course_ref_rad),
+        speed_ref_mps=own.route.speed_mps, course_offsets_rad=offsets, speed_factors=factors,
+        costs=dict(zip(costs.COST_NAMES, terms[:7], strict=True)), total_cost=terms[7], chosen_index=chosen,
+        nominal_index=nominal, encounter=encounter, safe_distance_m=safe,
+        measures=m.judged(judged[0], judged[1], rules[0], rules[1]), prediction=pred, targets_north_m=tn,
+        targets_east_m=te, memory_in=memory_in, memory_out=memory_out)
