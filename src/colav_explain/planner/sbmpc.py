@@ -213,7 +213,8 @@ past 17(a)(i))."""
 RANGE, BEARING, RELATIVE_BEARING, ASPECT, CPA, TCPA, CONTACT, SAFE, VN, VE = range(10)
 """Rows of the assessment's float block: the geometry (``encounter._classify_kernel``), the hull-contact distance
 (L_own + L_i) / 2, d_safe,i, and the target velocity north and east (m/s)."""
-PASSED, ASSESSED, KEPT_PASSED, HELD_IN_PLAY, PASSED_CLEAR, MAY_COME_CLOSE = range(6)
+PASSED, ASSESSED, KEPT_PASSED, HELD_IN_PLAY, PASSED_CLEAR, MAY_COME_CLOSE, RELEASING, HOLD_SITUATION, HOLD_STAGE, \
+    STAYS_PASSED = range(10)
 """Rows of the assessment's flags: passed (the range opening beyond d_safe,i); COLREG-assessed (a Rule 7 risk of
 collision, the range closing and the straight-line track within d_close + (d_safe,i − d_safe) of the own ship within
 ``risk_time_s``, or a held situation, within d_init, not passed and, when passed after being in play
@@ -221,15 +222,17 @@ collision, the range closing and the straight-line track within d_close + (d_saf
 the wider Rule 7 ring, and a situation); a passed target kept from assessment only by that hysteresis (a Rule 7
 risk, but no new one); passed and clear (passed, and when the own ship has slowed below ``SLOWED`` of its route
 speed, also clear at its route speed); in play at the last plan (``PlannerMemory.in_play``) and not passed and
-clear; and, asked for by :func:`is_active` only, some candidate could bring it inside d_safe,i within the horizon
-(a cheap superset: the own ship stays within max(U, U_ref) t of where it is)."""
+clear; asked for by :func:`is_active` only, some candidate could bring it inside d_safe,i within the horizon (a
+cheap superset: the own ship stays within max(U, U_ref) t of where it is); in play at the last plan and now first
+passed and clear (a speed reduction in force is released, Rule 8(e)); and whether the memory out holds its situation
+(assessed, a situation), its Rule 17 stage (assessed, past 17(a)(i)) and counts it passed (passed after being in
+play, or passed before and not assessed again; kept through an inactive plan)."""
 HELD_SITUATION, HELD_STAGE, WAS_PASSED, WAS_IN_PLAY = range(4)
 """Rows of the memory block (:func:`_memory_rows`): the situation code held for each target (−1: none), its Rule 17
 stage held, and 1 for a target passed after being in play, or in play, at the last plan."""
-ANSWERED, HAZARD_ONLY, HOLD_SITUATION, HOLD_STAGE, STAYS_IN_PLAY, STAYS_PASSED = range(6)
+ANSWERED, HAZARD_ONLY, STAYS_IN_PLAY = range(3)
 """Rows of the decision's flags (:func:`_decide_kernel`): the targets that hold the maneuver (assessed or a hazard,
-the tail beyond the horizon included); hazard-only; and those whose situation, Rule 17 stage, in-play and passed
-status go into the memory out."""
+the tail beyond the horizon included); hazard-only; in play in the memory out (assessed or hazard-only)."""
 
 
 @lru_cache(maxsize=64)
@@ -285,7 +288,7 @@ def _assess_kernel(own: tuple[float, float, float, float, float, float, float, f
     ``own``: north, east (m), course (rad), speed (m/s), length (m), route speed (m/s), lookahead Δ and acceptance
     radius (m) of the route ``legs``, ``leg`` the active one; ``memory`` the rows of :func:`_memory_rows`;
     ``limits`` as :func:`_packed` gives them; ``reach``: also the row ``MAY_COME_CLOSE``. Returns the (3, n) int,
-    (10, n) float and (6, n) flag blocks, the autopilot's (LOS) course reference (rad) and active leg, and whether
+    (10, n) float and (10, n) flag blocks, the autopilot's (LOS) course reference (rad) and active leg, and whether
     some target is assessed, kept from assessment by the memory, held in play or may come close.
     """
     own_north_m, own_east_m, own_course_rad, own_speed_mps, own_length_m, route_speed_mps, lookahead_m, \
@@ -295,7 +298,7 @@ def _assess_kernel(own: tuple[float, float, float, float, float, float, float, f
     n = north_m.shape[0]
     values = np.empty((10, n))
     codes = np.empty((3, n), dtype=np.int64)
-    flags = np.zeros((6, n), dtype=np.bool_)
+    flags = np.zeros((10, n), dtype=np.bool_)
     own_vn_mps, own_ve_mps = own_speed_mps * np.cos(own_course_rad), own_speed_mps * np.sin(own_course_rad)
     for i in range(n):
         values[VN, i], values[VE, i] = speed_mps[i] * np.cos(course_rad[i]), speed_mps[i] * np.sin(course_rad[i])
@@ -358,8 +361,14 @@ def _assess_kernel(own: tuple[float, float, float, float, float, float, float, f
             t = min(max(-(pn * wn + pe * we) / max(w2, 1e-12), 0.0), risk_time_s)
             clear = np.hypot(pn + wn * t, pe + we * t) > values[SAFE, i]
         flags[PASSED_CLEAR, i] = flags[PASSED, i] and clear
-        flags[HELD_IN_PLAY, i] = flags[HELD_IN_PLAY, i] or (memory[WAS_IN_PLAY, i] != 0 and flags[PASSED, i]
-                                                            and not clear)
+        was_in_play = memory[WAS_IN_PLAY, i] != 0
+        flags[HELD_IN_PLAY, i] = flags[HELD_IN_PLAY, i] or (was_in_play and flags[PASSED, i] and not clear)
+        gone, assessed = flags[PASSED_CLEAR, i], flags[ASSESSED, i]
+        flags[RELEASING, i] = gone and was_in_play and memory[WAS_PASSED, i] == 0
+        flags[HOLD_SITUATION, i] = assessed and codes[SITUATION, i] != enc.NONE
+        flags[HOLD_STAGE, i] = assessed and codes[STAGE, i] > enc.STAND_ON_KEEP
+        flags[STAYS_PASSED, i] = not assessed and (memory[WAS_PASSED, i] != 0 or (gone and (
+            was_in_play or memory[HELD_SITUATION, i] >= 0)))
     may_act = False
     if reach:
         # a target that never comes within d_safe,i of the disc the own ship can reach cannot be a hazard
@@ -378,9 +387,9 @@ def _assess_kernel(own: tuple[float, float, float, float, float, float, float, f
     return codes, values, flags, course_ref_rad, leg, may_act
 
 
-def _assess(observation: Observation, memory: PlannerMemory, limits: tuple[float, ...],
+def _assess(observation: Observation, rows: NDArray[np.int64], limits: tuple[float, ...],
             reach: bool = False) -> tuple[NDArray[np.int64], Array, NDArray[np.bool_], float, int, bool]:
-    """:func:`_assess_kernel` for this observation and memory (one compiled call); the blocks made read-only.
+    """:func:`_assess_kernel` for this observation and memory rows (one compiled call); the blocks made read-only.
 
     d_safe,i = max(d_safe, target_domain_lengths L_i) + (L_own + L_i) / 2: the clearance between hull ends is
     the own ship's safety distance, or the target's own domain abeam when that is larger (a big ship). The
@@ -394,7 +403,7 @@ def _assess(observation: Observation, memory: PlannerMemory, limits: tuple[float
         (float(own.north_m), float(own.east_m), float(own.course_rad), float(own.speed_mps),
          float(own.model.length_m), float(route.speed_mps), float(route.lookahead_m),
          float(route.acceptance_radius_m)), int(own.leg_index), route.legs, _f64(tg.north_m), _f64(tg.east_m),
-        _f64(tg.course_rad), _f64(tg.speed_mps), _f64(tg.length_m), _memory_rows(memory, tg.ids), limits, reach)
+        _f64(tg.course_rad), _f64(tg.speed_mps), _f64(tg.length_m), rows, limits, reach)
     costs.frozen(codes, values, flags)
     return codes, values, flags, course_ref_rad, leg, may_act
 
@@ -415,8 +424,8 @@ def is_active(observation: Observation, params: SbmpcParams, memory: PlannerMemo
     """
     memory = memory or NOMINAL_MEMORY
     # a passed target kept from assessment only by the memory keeps the planner running, so the memory is kept
-    return bool(_assess(observation, memory, _packed(params)[0], True)[5]) or _recent_change(observation, memory,
-                                                                                             params)
+    rows = _memory_rows(memory, observation.targets.ids)
+    return bool(_assess(observation, rows, _packed(params)[0], True)[5]) or _recent_change(observation, memory, params)
 
 
 
@@ -479,7 +488,7 @@ def _judge_hazards(hazard: Array, hazard_time_s: Array, tail_hazard: Array, tail
 def _decide_kernel(hazard: Array, hazard_time_s: Array, tail_hazard: Array, tail_time_s: Array, cpa_m: Array,
                    side_at_cpa: NDArray[np.int64], crosses_ahead: NDArray[np.bool_], aspect_at_cpa_rad: Array,
                    violation: NDArray[np.int64], transition: NDArray[np.int64], codes: NDArray[np.int64],
-                   values: Array, flags: NDArray[np.bool_], memory: NDArray[np.int64], course_offsets_rad: Array,
+                   values: Array, flags: NDArray[np.bool_], course_offsets_rad: Array,
                    speed_factors: Array, maneuvering: NDArray[np.bool_], keep_index: int,
                    last: tuple[float, float], recent: bool, weights: tuple[float, ...]
                    ) -> tuple[bool, int, bool, NDArray[np.bool_], NDArray[np.int64], Array, NDArray[np.int64], Array]:
@@ -500,16 +509,16 @@ def _decide_kernel(hazard: Array, hazard_time_s: Array, tail_hazard: Array, tail
        plan where a speed reduction is released (Rule 8(e): a target in play first passed and clear, the next action
        chosen afresh). The seven terms (``cost._terms_kernel``) and the cheapest candidate (:func:`_choose`).
 
-    ``codes``, ``values``, ``flags`` are :func:`_assess_kernel`'s blocks, ``memory`` :func:`_memory_rows`,
-    ``weights`` :func:`_packed`'s. Returns ``again``, the chosen index, ``active``, the (6, n) flags ``ANSWERED`` …
-    ``STAYS_PASSED``, the (n,) costed Rule 17 stages, the (2, k, n) counted hazards and their times, the (2, k, n)
-    violation and transition codes and the (8, k) terms and total.
+    ``codes``, ``values``, ``flags`` are :func:`_assess_kernel`'s blocks, ``weights`` :func:`_packed`'s. Returns
+    ``again``, the chosen index, ``active``, the (3, n) flags ``ANSWERED`` … ``STAYS_IN_PLAY``, the (n,) costed Rule
+    17 stages, the (2, k, n) counted hazards and their times, the (2, k, n) violation and transition codes and the
+    (8, k) terms and total.
     """
     kappa, kappa_against, kappa_tc, k_p, k_chi_starboard, k_chi_port, k_dp, k_dchi_starboard, k_dchi_port, \
         min_alteration_rad, switch_cost, recent_switch_cost, band, d_close_m, d_safe_m = weights
     n_cand, n = hazard.shape
     situation, stage, assessed, held_in_play = codes[SITUATION], codes[STAGE], flags[ASSESSED], flags[HELD_IN_PLAY]
-    out = np.zeros((6, n), dtype=np.bool_)
+    out = np.zeros((3, n), dtype=np.bool_)
     hazards = held_in_play.copy()
     for i in range(n):
         for k in range(n_cand):
@@ -548,24 +557,13 @@ def _decide_kernel(hazard: Array, hazard_time_s: Array, tail_hazard: Array, tail
     active = assessed.any() or any_hazard_only or recent
     last_offset_rad, last_factor = last if active else (0.0, 1.0)
     in_force = active and (last_offset_rad != 0.0 or last_factor != 1.0 or recent)
-    released = False
-    if last_factor < 1.0:
-        for i in range(n):
-            released = released or (flags[PASSED_CLEAR, i] and memory[WAS_IN_PLAY, i] != 0
-                                    and memory[WAS_PASSED, i] == 0)
+    released = last_factor < 1.0 and flags[RELEASING].any()
     switch = recent_switch_cost if recent else (0.0 if released else switch_cost)
     terms = costs._terms_kernel(judged[0], rules[0], rules[1], situation, course_offsets_rad, speed_factors,
                                 last_offset_rad, last_factor, switch if in_force else 0.0, kappa, kappa_against,
                                 kappa_tc, k_p, k_chi_starboard, k_chi_port, k_dp, k_dchi_starboard, k_dchi_port,
                                 min_alteration_rad, switch_cost)
-    for i in range(n):
-        a = assessed[i]
-        out[HOLD_SITUATION, i] = a and situation[i] != enc.NONE
-        out[HOLD_STAGE, i] = a and stage[i] > enc.STAND_ON_KEEP
-        out[STAYS_IN_PLAY, i] = a or out[HAZARD_ONLY, i]
-        # passed after being in play (or passed before and not assessed again); kept through an inactive plan
-        out[STAYS_PASSED, i] = not a and (memory[WAS_PASSED, i] != 0 or (flags[PASSED_CLEAR, i] and (
-            memory[WAS_IN_PLAY, i] != 0 or memory[HELD_SITUATION, i] >= 0)))
+    out[STAYS_IN_PLAY] = assessed | out[HAZARD_ONLY]
     return again, _choose(terms[7], course_offsets_rad, speed_factors), active, out, cost_stage, judged, rules, terms
 
 
@@ -578,40 +576,39 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     """
     own, tg = observation.own, observation.targets
     limits, weights = _packed(params)
-    codes, values, flags, course_ref_rad, leg, _ = _assess(observation, memory, limits)
     rows = _memory_rows(memory, tg.ids)
+    codes, values, flags, course_ref_rad, leg, _ = _assess(observation, rows, limits)
     offsets, factors, nominal, keep, maneuvering = _candidates(params.course_offsets_rad, params.speed_factors,
                                                                memory.course_offset_rad, memory.speed_factor)
     vn, ve, safe, contact = values[VN], values[VE], values[SAFE], values[CONTACT]
-    encounter = Encounter(codes[SITUATION], *values[:CONTACT])
+    encounter = Encounter(codes[SITUATION], values[RANGE], values[BEARING], values[RELATIVE_BEARING], values[ASPECT],
+                          values[CPA], values[TCPA])
     assessed, cost_stage, everyone = flags[ASSESSED], codes[COST_STAGE], _all(tg.count)
     recent = _recent_change(observation, memory, params)
     last = (float(memory.course_offset_rad), float(memory.speed_factor))
 
-    def predict(answered: NDArray[np.bool_], earlier: OwnPrediction | None = None) -> OwnPrediction:
+    answered, earlier = assessed, None
+    while True:
         # the offset is held until the answered targets are passed along each candidate's prediction
-        return predict_own(own.north_m, own.east_m, own.course_rad, own.speed_mps, leg, own.route, own.model,
+        pred = predict_own(own.north_m, own.east_m, own.course_rad, own.speed_mps, leg, own.route, own.model,
                            offsets, factors, tg.north_m, tg.east_m, vn, ve, safe, params, answered, earlier)
-
-    def decided(pred: OwnPrediction) -> tuple[Measures, tuple]:
+        if earlier is None:
+            tn, te = costs.frozen(*predict_targets(tg.north_m, tg.east_m, vn, ve, pred.time_s))
         m = costs.measure(pred, tn, te, vn, ve, tg.course_rad, safe, contact, everyone, encounter, own.course_rad,
                           offsets, params, assessed, cost_stage, maneuvering, own.route.speed_mps)
-        return m, _decide_kernel(m.hazard, m.hazard_time_s, m.tail_hazard, m.tail_hazard_time_s, m.cpa_m,
-                                 m.side_at_cpa, m.crosses_ahead, m.aspect_at_cpa_rad, m.violation, m.transition,
-                                 codes, values, flags, rows, offsets, factors, maneuvering, keep, last, recent,
-                                 weights)
-
-    pred = predict(assessed)
-    tn, te = costs.frozen(*predict_targets(tg.north_m, tg.east_m, vn, ve, pred.time_s))
-    m, decision = decided(pred)
-    if decision[0]:  # hazard-only targets also hold the maneuver until they are passed
-        pred = predict(decision[3][ANSWERED], pred)
-        m, decision = decided(pred)
+        decision = _decide_kernel(m.hazard, m.hazard_time_s, m.tail_hazard, m.tail_hazard_time_s, m.cpa_m,
+                                  m.side_at_cpa, m.crosses_ahead, m.aspect_at_cpa_rad, m.violation, m.transition,
+                                  codes, values, flags, offsets, factors, maneuvering, keep, last, recent,
+                                  weights)
+        if earlier is not None or not decision[0]:
+            break
+        # hazard-only targets also hold the maneuver until they are passed: the rollout again, with them
+        answered, earlier = decision[3][ANSWERED], pred
     _, chosen, active, out, costed_stage, judged, rules, terms = decision
     costs.frozen(out, costed_stage, judged, rules, terms)
     memory_in = memory if active else NOMINAL_MEMORY
     ids, situations, stages = tg.ids, codes[SITUATION].tolist(), codes[STAGE].tolist()
-    hold_situation, hold_stage, stays_in_play, stays_passed = out[HOLD_SITUATION:].tolist()
+    hold_situation, hold_stage, stays_passed = flags[HOLD_SITUATION:].tolist()
     held = tuple((tid, code) for tid, code, f in zip(ids, situations, hold_situation, strict=True) if f)
     held_stages = tuple((tid, s) for tid, s, f in zip(ids, stages, hold_stage, strict=True) if f)
     # a change from the offsets in force, the return to the route at an inactive plan included (the hold time then
@@ -620,13 +617,13 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     changed = chosen_offset != memory.course_offset_rad or chosen_factor != memory.speed_factor
     memory_out = PlannerMemory(chosen_offset, chosen_factor, held, held_stages,
                                observation.time_s if changed else memory_in.changed_at_s,
-                               tuple(tid for tid, f in zip(ids, stays_in_play, strict=True) if f),
+                               tuple(tid for tid, f in zip(ids, out[STAYS_IN_PLAY].tolist(), strict=True) if f),
                                tuple(tid for tid, f in zip(ids, stays_passed, strict=True) if f))
     return PlanResult(
         observation=observation, params=params, active=active, assessed=assessed, hazard_only=out[HAZARD_ONLY],
         stand_on_stage=codes[STAGE], costed_stand_on_stage=costed_stage, course_ref_rad=float(course_ref_rad),
         speed_ref_mps=own.route.speed_mps, course_offsets_rad=offsets, speed_factors=factors,
-        costs=dict(zip(costs.COST_NAMES, terms[:7], strict=True)), total_cost=terms[7], chosen_index=chosen,
+        costs={name: terms[k] for k, name in enumerate(costs.COST_NAMES)}, total_cost=terms[7], chosen_index=chosen,
         nominal_index=nominal, encounter=encounter, safe_distance_m=safe,
         measures=m.judged(judged[0], judged[1], rules[0], rules[1]), prediction=pred, targets_north_m=tn,
         targets_east_m=te, memory_in=memory_in, memory_out=memory_out)
