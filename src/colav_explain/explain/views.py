@@ -201,7 +201,7 @@ def _breaks(plan: PlanResult, k: int) -> tuple[RuleBreak, ...]:
     out = []
     for i, tid in enumerate(ids):
         code, v = int(plan.encounter.situation[i]), int(m.violation[k, i])
-        if v:  # assessed targets, and port turns towards hazard-only ones (cost.with_port_turns_against)
+        if v:  # assessed targets, and port turns towards hazard-only ones (cost._port_turns_against)
             out.append(RuleBreak(tid, violation_clause(code, v), enc.SITUATIONS[code], costs.VIOLATIONS[v]))
     return tuple(out)
 
