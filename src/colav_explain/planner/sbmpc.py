@@ -252,20 +252,29 @@ def _memory_rows(memory: PlannerMemory, ids: tuple[str, ...]) -> NDArray[np.int6
                              dtype=np.int64).reshape(4, len(ids)), np.int64)
 
 
-@lru_cache(maxsize=16)
+_PACKED: dict[int, tuple[SbmpcParams, tuple[float, ...], tuple[float, ...]]] = {}
+""":func:`_packed`'s results by the identity of the parameters they were packed from (each entry keeps its parameters
+alive, so that their id is not reused while it is there; hashing the 36 fields cost more than the packing saves)."""
+
+
 def _packed(params: SbmpcParams) -> tuple[tuple[float, ...], tuple[float, ...]]:
     """The parameters of :func:`_assess_kernel` and of :func:`_decide_kernel`, as float tuples.
 
     Cached: a pure function of the frozen parameters (numba takes a tuple of floats cheaply).
     """
-    p = params
-    assess = (p.d_safe_m, p.target_domain_lengths, p.d_close_m, p.risk_time_s, p.d_init_m, p.moving_speed_mps,
-              p.head_on_angle_rad, p.overtaking_angle_rad, p.stand_on_may_act_tcpa_s, p.stand_on_must_act_tcpa_s,
-              p.horizon_s, p.prediction_step_s)
-    decide = (p.kappa, p.kappa_against, p.kappa_tc, p.k_p, p.k_chi_starboard, p.k_chi_port, p.k_dp,
-              p.k_dchi_starboard, p.k_dchi_port, p.min_alteration_rad, p.switch_cost, p.recent_switch_cost,
-              p.side_deadband_rad, p.d_close_m, p.d_safe_m)
-    return tuple(float(v) for v in assess), tuple(float(v) for v in decide)
+    entry = _PACKED.get(id(params))
+    if entry is None or entry[0] is not params:
+        p = params
+        assess = (p.d_safe_m, p.target_domain_lengths, p.d_close_m, p.risk_time_s, p.d_init_m, p.moving_speed_mps,
+                  p.head_on_angle_rad, p.overtaking_angle_rad, p.stand_on_may_act_tcpa_s,
+                  p.stand_on_must_act_tcpa_s, p.horizon_s, p.prediction_step_s)
+        decide = (p.kappa, p.kappa_against, p.kappa_tc, p.k_p, p.k_chi_starboard, p.k_chi_port, p.k_dp,
+                  p.k_dchi_starboard, p.k_dchi_port, p.min_alteration_rad, p.switch_cost, p.recent_switch_cost,
+                  p.side_deadband_rad, p.d_close_m, p.d_safe_m)
+        if len(_PACKED) >= 64:
+            _PACKED.clear()
+        entry = _PACKED[id(params)] = (params, tuple(float(v) for v in assess), tuple(float(v) for v in decide))
+    return entry[1], entry[2]
 
 
 @njit(cache=True)
@@ -607,7 +616,7 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     _, chosen, active, out, costed_stage, judged, rules, terms = decision
     costs.frozen(out, costed_stage, judged, rules, terms)
     memory_in = memory if active else NOMINAL_MEMORY
-    ids, situations, stages = tg.ids, codes[SITUATION].tolist(), codes[STAGE].tolist()
+    ids, (situations, stages) = tg.ids, codes[:COST_STAGE].tolist()
     hold_situation, hold_stage, stays_passed = flags[HOLD_SITUATION:].tolist()
     held = tuple((tid, code) for tid, code, f in zip(ids, situations, hold_situation, strict=True) if f)
     held_stages = tuple((tid, s) for tid, s, f in zip(ids, stages, hold_stage, strict=True) if f)
