@@ -7,6 +7,8 @@ unexpected internal error (reported in one line, never a traceback, unless ``COL
 from __future__ import annotations
 
 import argparse
+import atexit
+import gc
 import os
 import sys
 from collections.abc import Sequence
@@ -394,9 +396,35 @@ def _joined_foil(argv: Sequence[str]) -> list[str]:
     return out
 
 
+_LONG_RUNNING = frozenset({"serve", "batch", "bench"})
+"""Commands that run for long or time the library in-process: their process keeps Python's cyclic garbage collector
+on. Every other command does one job bounded by its input (a run by the run-cost budget of ``scenario.limits``)."""
+
+
+def _as_program() -> None:
+    """Start-up settings of a process that *is* the command (not of a program calling :func:`main`); no result changes.
+
+    - BLAS (OpenBLAS behind numpy) with one thread unless ``OPENBLAS_NUM_THREADS`` is set: its thread pool, started
+      when numpy is imported, spins ~0.14 s of CPU time on the other core; no command multiplies large matrices.
+    - No cyclic garbage collection during the command (turned back on for :data:`_LONG_RUNNING` ones): importing
+      numpy, pydantic and numba and numba's set-up make ~110 000 long-lived objects that every full collection
+      walks (~0.15 s in all), finding ~2 000 unreachable ones in a whole run.
+    - At exit, the objects left are frozen (:func:`gc.freeze`) before the interpreter shuts down, so that its
+      final collections do not walk and free them one by one (~0.3 s); files and streams are closed or flushed
+      as usual, and the operating system frees the memory.
+    """
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    gc.disable()
+    atexit.register(gc.freeze)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the ``colav-explain`` command."""
+    """Entry point of the ``colav-explain`` command; ``argv`` None: this process is the command (``sys.argv``)."""
+    if argv is None:
+        _as_program()
     args = build_parser().parse_args(_joined_foil(sys.argv[1:] if argv is None else argv))
+    if argv is None and args.command in _LONG_RUNNING:
+        gc.enable()
     try:
         return int(args.func(args))
     except InputError as exc:
