@@ -8,7 +8,8 @@ samples (300 s at 0.5 s), ten times the reference's 60. A dense decision space (
 factors against 10 targets) shows what the compiled kernels make practical. The cold start runs fresh Python
 processes (median, p10 and p90 over ``--cold-repeats`` of each): the first plan with the compiled kernels cached
 (warm, after untimed processes that fill the cache) and with an empty numba cache (a new temporary
-``NUMBA_CACHE_DIR``, so every kernel compiles), and ``colav-explain run trial-1-head-on`` as from a shell.
+``NUMBA_CACHE_DIR``, so every kernel compiles), and ``colav-explain run trial-1-head-on`` as from a shell, then
+its steps one by one (imports by package, numba's set-up, kernel loads, the run, interpreter start and exit).
 """
 
 from __future__ import annotations
@@ -72,6 +73,45 @@ print(json.dumps({"numba_import_wall_s": wn - w0, "numba_import_cpu_s": cn - c0,
 loaded from the on-disk cache or compiled."""
 _RUN_TRIAL_1 = ["-m", "colav_explain", "run", "trial-1-head-on"]
 """``colav-explain run trial-1-head-on`` as a shell would start it."""
+_RUN_PARTS = """
+import json, time
+marks = [(time.perf_counter(), time.process_time())]
+def mark():
+    marks.append((time.perf_counter(), time.process_time()))
+from colav_explain.cli import start_as_program
+start_as_program()
+import numpy
+mark()
+import pydantic, yaml
+mark()
+import numba
+mark()
+from colav_explain.pipeline import initial_state, run_scenario
+from colav_explain.scenario.library import load
+from colav_explain.summary import run_summary
+mark()
+scenario = load("trial-1-head-on")
+mark()
+initial_state(scenario)
+mark()
+run = run_scenario(scenario)
+mark()
+run_scenario(scenario)
+mark()
+text = run_summary(run)
+mark()
+from colav_explain.bench import kernel_cache_use
+loaded, compiled = kernel_cache_use()
+parts = ("import_numpy", "import_pydantic_yaml", "import_numba", "import_package", "load_scenario", "kernel_setup",
+         "run", "run_again", "summary")
+out = {"in_process_wall_s": marks[-1][0] - marks[0][0], "in_process_cpu_s": marks[-1][1] - marks[0][1]}
+for name, (w0, c0), (w1, c1) in zip(parts, marks, marks[1:]):
+    out[f"{name}_wall_s"], out[f"{name}_cpu_s"] = w1 - w0, c1 - c0
+print(json.dumps({**out, "kernels_loaded": loaded, "kernels_compiled": compiled}))
+"""
+"""Run by a fresh interpreter with the command's process settings: the steps of ``run trial-1-head-on`` one by one
+(imports by package, reading the scenario, numba's set-up on the first cached kernel, the run with the loads of the
+other kernels, the same run again with every kernel loaded, the summary), each timed."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -182,6 +222,13 @@ def cold_start(repeats: int) -> dict[str, Any]:
         out[label] = _figures(samples)
     runs = [_subprocess(_RUN_TRIAL_1, None)[:2] for _ in range(repeats)]
     out["run_trial_1"] = _figures([{"process_wall_s": wall, "process_cpu_s": cpu} for wall, cpu in runs])
+    samples = []
+    for _ in range(repeats):
+        wall, cpu, stdout = _subprocess(["-c", _RUN_PARTS], None)
+        parts = json.loads(stdout)
+        samples.append({"start_and_exit_wall_s": wall - parts["in_process_wall_s"],
+                        "start_and_exit_cpu_s": cpu - parts["in_process_cpu_s"], **parts})
+    out["run_trial_1_parts"] = _figures(samples)
     return out
 
 
@@ -240,6 +287,13 @@ def format_report(report: dict[str, Any]) -> str:
         x = cold["run_trial_1"]
         lines.append(f"  colav-explain run trial-1-head-on, whole process, warm cache (n = {x['repeats']}): "
                      f"{_secs(x, 'process')}")
+        x = cold["run_trial_1_parts"]
+        lines.append(f"  its steps one by one (n = {x['repeats']}): import numpy {_secs(x, 'import_numpy')}, pydantic "
+                     f"and yaml {_secs(x, 'import_pydantic_yaml')}, numba {_secs(x, 'import_numba')}, the package "
+                     f"{_secs(x, 'import_package')}; read the scenario {_secs(x, 'load_scenario')}; numba's set-up on "
+                     f"the first cached kernel {_secs(x, 'kernel_setup')}; the run {_secs(x, 'run')} (loading "
+                     f"{_counts(x['kernels_loaded'])} kernels in all), the same run again {_secs(x, 'run_again')}; "
+                     f"summary {_secs(x, 'summary')}; interpreter start and exit {_secs(x, 'start_and_exit')}")
     return "\n".join(lines)
 
 

@@ -401,17 +401,17 @@ _LONG_RUNNING = frozenset({"serve", "batch", "bench"})
 on. Every other command does one job bounded by its input (a run by the run-cost budget of ``scenario.limits``)."""
 
 
-def _as_program() -> None:
-    """Start-up settings of a process that *is* the command (not of a program calling :func:`main`); no result changes.
+def start_as_program() -> None:
+    """Settings of a process that *is* the command (not of a program calling :func:`main`); no result changes.
 
-    - BLAS (OpenBLAS behind numpy) with one thread unless ``OPENBLAS_NUM_THREADS`` is set: its thread pool, started
-      when numpy is imported, spins ~0.14 s of CPU time on the other core; no command multiplies large matrices.
-    - No cyclic garbage collection during the command (turned back on for :data:`_LONG_RUNNING` ones): importing
-      numpy, pydantic and numba and numba's set-up make ~110 000 long-lived objects that every full collection
-      walks (~0.15 s in all), finding ~2 000 unreachable ones in a whole run.
-    - At exit, the objects left are frozen (:func:`gc.freeze`) before the interpreter shuts down, so that its
-      final collections do not walk and free them one by one (~0.3 s); files and streams are closed or flushed
-      as usual, and the operating system frees the memory.
+    - BLAS (OpenBLAS behind numpy) with one thread unless ``OPENBLAS_NUM_THREADS`` is set: its pool, started by
+      ``import numpy``, spins ~0.14 s of CPU time on another core; no command multiplies large matrices.
+    - No cyclic garbage collection (:func:`main` turns it back on for :data:`_LONG_RUNNING` commands): the
+      imports and numba's set-up make ~110 000 long-lived objects that every full collection walks (~0.15 s in
+      a ``run``), and a whole run leaves only ~2 000 unreachable ones.
+    - At exit, :func:`gc.freeze` before the interpreter shuts down, so that its final collections do not walk and
+      free those objects one by one (~0.3 s): the operating system takes the memory back; the command's files are
+      closed by then and standard output is flushed as usual.
     """
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     gc.disable()
@@ -421,7 +421,7 @@ def _as_program() -> None:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``colav-explain`` command; ``argv`` None: this process is the command (``sys.argv``)."""
     if argv is None:
-        _as_program()
+        start_as_program()
     args = build_parser().parse_args(_joined_foil(sys.argv[1:] if argv is None else argv))
     if argv is None and args.command in _LONG_RUNNING:
         gc.enable()
