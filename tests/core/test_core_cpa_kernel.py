@@ -1,4 +1,8 @@
-"""The compiled CPA/hazard kernel (planner.cpa) against brute force in plain Python and the closed-form CPA."""
+"""The compiled CPA/hazard kernel (planner.cpa) against brute force in plain Python and the closed-form CPA.
+
+The kernel reads the own ship's integration nodes (here straight tracks, nodes every 5 s) and the Hermite basis;
+the brute force reads the samples those make (``hermite_samples``).
+"""
 
 from __future__ import annotations
 
@@ -10,10 +14,13 @@ from hypothesis import strategies as st
 
 from colav_explain.geometry import cpa_tcpa
 from colav_explain.planner.cpa import ASPECT_RAD, CPA_M, HAZARD, HAZARD_TIME_S, TCPA_S, cpa_and_hazard
+from colav_explain.planner.prediction import _hermite_basis, hermite_samples
 
 coord = st.floats(-1500.0, 1500.0, allow_nan=False, allow_infinity=False)
 vel = st.floats(-10.0, 10.0, allow_nan=False, allow_infinity=False)
 TIME = np.arange(241) * 0.5
+STEP_S = 5.0
+BASIS, FIRST = _hermite_basis(STEP_S, 0.5, 24, 240)
 K_COLL, P, Q = 0.5, 0.5, 4.0
 
 
@@ -21,12 +28,24 @@ def straight(n, e, vn, ve):
     return n + vn * TIME, e + ve * TIME
 
 
+def straight_nodes(own):
+    """(4, 25, k) nodes of straight own tracks (n, e, vn, ve) every 5 s, and the samples they make."""
+    t = np.arange(25) * STEP_S
+    nodes = np.array([[(n + vn * t), (e + ve * t), np.full(25, vn), np.full(25, ve)] for n, e, vn, ve in own])
+    nodes = np.ascontiguousarray(nodes.transpose(1, 2, 0))
+    return nodes, hermite_samples(nodes, BASIS, FIRST)
+
+
+def kernel(nodes, *args):
+    return cpa_and_hazard(nodes, BASIS, FIRST, STEP_S, TIME, *args)
+
+
 def python_hazard(own_n, own_e, own_vn, own_ve, tn, te, tvn, tve, safe_m):
-    """C R at every sample (0 at j = 0 and outside d_safe), with plain floats and loops."""
+    """C R at every sample (0 at j = 0 and outside d_safe), with plain floats and loops (own arrays per sample)."""
     values = [0.0]
     for j in range(1, len(TIME)):
         d = math.hypot(tn[j] - own_n[j], te[j] - own_e[j])
-        c = K_COLL * ((own_vn - tvn) ** 2 + (own_ve - tve) ** 2)
+        c = K_COLL * ((own_vn[j] - tvn) ** 2 + (own_ve[j] - tve) ** 2)
         values.append(c * (safe_m / max(d, 1.0)) ** Q / TIME[j] ** P if d <= safe_m else 0.0)
     return values
 
@@ -37,17 +56,13 @@ def python_hazard(own_n, own_e, own_vn, own_ve, tn, te, tvn, tve, safe_m):
 def test_kernel_matches_brute_force_and_closed_form(own, targets, data):
     counted = np.array(data.draw(st.lists(st.booleans(), min_size=len(targets), max_size=len(targets))))
     safe = np.array([data.draw(st.floats(50.0, 400.0)) for _ in targets])
-    own_tracks = [straight(*o) for o in own]
+    nodes, (on, oe, ovn, ove) = straight_nodes(own)
     tgt_tracks = [straight(*t) for t in targets]
-    on, oe = np.array([t[0] for t in own_tracks]), np.array([t[1] for t in own_tracks])
-    ovn = np.array([[o[2]] * len(TIME) for o in own])
-    ove = np.array([[o[3]] * len(TIME) for o in own])
     tn, te = np.array([t[0] for t in tgt_tracks]), np.array([t[1] for t in tgt_tracks])
     tvn, tve = np.array([t[2] for t in targets]), np.array([t[3] for t in targets])
     t_course = np.array([data.draw(st.floats(-math.pi, math.pi)) for _ in targets])
     own_course = 0.3  # the heading used when the own ship is (nearly) stopped
-    values, side, ahead = cpa_and_hazard(on, oe, ovn, ove, TIME, tn, te, tvn, tve, t_course, own_course, safe,
-                                         counted, K_COLL, P, Q)
+    values, side, ahead = kernel(nodes, tn, te, tvn, tve, t_course, own_course, safe, counted, K_COLL, P, Q)
     cpa, tcpa, aspect, hazard, hazard_t = (values[row] for row in (CPA_M, TCPA_S, ASPECT_RAD, HAZARD, HAZARD_TIME_S))
     for k, o in enumerate(own):
         for i, t in enumerate(targets):
@@ -77,7 +92,7 @@ def test_kernel_matches_brute_force_and_closed_form(own, targets, data):
                 rel_speed = math.hypot(t[2] - o[2], t[3] - o[3])
                 assert cpa[k, i] <= d_cf + rel_speed * 0.25 + 1e-6
             if counted[i]:
-                values = python_hazard(on[k], oe[k], o[2], o[3], tn[i], te[i], t[2], t[3], safe[i])
+                values = python_hazard(on[k], oe[k], ovn[k], ove[k], tn[i], te[i], t[2], t[3], safe[i])
                 top = max(values)
                 assert math.isclose(hazard[k, i], top, rel_tol=1e-9, abs_tol=1e-12)
                 if top == 0.0:
@@ -92,10 +107,10 @@ def test_hazard_hand_example():
     # own ship still at the origin, target 100 m north closing at 5 m/s, d_safe 200 m: at t = 10 s the target
     # is 50 m off: C = 0.5 * 25, R = (200 / 50)^4 / sqrt(10); the maximum is at the closest sample (t = 20 s, d = 0)
     # where d is clamped to 1 m: C R = 12.5 * 200^4 / sqrt(20)
-    zeros = np.zeros((1, len(TIME)))
+    nodes, _ = straight_nodes([(0.0, 0.0, 0.0, 0.0)])
     tn, te = np.array([100.0 - 5.0 * TIME]), np.zeros((1, len(TIME)))
-    values, _, _ = cpa_and_hazard(zeros, zeros, zeros, zeros, TIME, tn, te, np.array([-5.0]), np.array([0.0]),
-                                  np.array([math.pi]), 0.0, np.array([200.0]), np.array([True]), K_COLL, P, Q)
+    values, _, _ = kernel(nodes, tn, te, np.array([-5.0]), np.array([0.0]), np.array([math.pi]), 0.0,
+                          np.array([200.0]), np.array([True]), K_COLL, P, Q)
     cpa, tcpa, hazard, hazard_t = (values[row][0, 0] for row in (CPA_M, TCPA_S, HAZARD, HAZARD_TIME_S))
     assert (cpa, tcpa, hazard_t) == (0.0, 20.0, 20.0)
     assert math.isclose(hazard, 12.5 * 200.0**4 / math.sqrt(20.0), rel_tol=1e-12)

@@ -166,7 +166,7 @@ def _f64(a: Array) -> Array:
 
 
 @njit(cache=True)
-def _measure_kernel(own_north_m: Array, own_east_m: Array, own_vn_mps: Array, own_ve_mps: Array, time_s: Array,
+def _measure_kernel(nodes: Array, basis: Array, first: NDArray[np.int64], step_s: float, time_s: Array,
                     targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
                     targets_course_rad: Array, own_course_rad: float, safe_distance_m: Array,
                     counted: NDArray[np.bool_], k_coll: float, p_exponent: float, q_exponent: float,
@@ -175,7 +175,7 @@ def _measure_kernel(own_north_m: Array, own_east_m: Array, own_vn_mps: Array, ow
                     contact_m: Array, course_offsets_rad: Array, maneuvering: NDArray[np.bool_],
                     band: float) -> tuple[Array, NDArray[np.int64], NDArray[np.bool_], NDArray[np.int64]]:
     """``cpa_and_hazard`` then ``_rules`` in one call: the values block, side, ahead and the codes block."""
-    values, side, ahead = cpa_and_hazard(own_north_m, own_east_m, own_vn_mps, own_ve_mps, time_s, targets_north_m,
+    values, side, ahead = cpa_and_hazard(nodes, basis, first, step_s, time_s, targets_north_m,
                                          targets_east_m, targets_vn_mps, targets_ve_mps, targets_course_rad,
                                          own_course_rad, safe_distance_m, counted, k_coll, p_exponent, q_exponent,
                                          speed_floor_mps, tail_s)
@@ -201,7 +201,7 @@ def measure(pred: OwnPrediction, targets_north_m: Array, targets_east_m: Array, 
     # CPA along each prediction, passing geometry at CPA and hazard C R of the relevant targets (planner.cpa), then
     # the rules: one compiled call
     values, side, ahead, codes = frozen(*_measure_kernel(
-        pred.north_m, pred.east_m, pred.velocity_north_mps, pred.velocity_east_mps, pred.time_s, targets_north_m,
+        pred.nodes, pred.basis, pred.first_sample, pred.step_s, pred.time_s, targets_north_m,
         targets_east_m, targets_vn_mps, targets_ve_mps, _f64(targets_course_rad), float(own_course_rad),
         safe_distance_m, relevant, params.k_coll, params.p_exponent, params.q_exponent, float(speed_ref_mps),
         params.horizon_s, encounter.situation, encounter.relative_bearing_rad, encounter.aspect_rad, assessed,

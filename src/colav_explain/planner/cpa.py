@@ -18,6 +18,7 @@ import numpy as np
 from numba import njit
 from numpy.typing import NDArray
 
+from colav_explain.planner.prediction import hermite_point, hermite_rate
 from colav_explain.sim.vessel_models import wrap_kernel
 
 Array = NDArray[np.float64]
@@ -26,7 +27,7 @@ CPA_M, TCPA_S, ASPECT_RAD, HAZARD, HAZARD_TIME_S, TAIL_HAZARD, TAIL_TIME_S = ran
 """Rows of the (7, k, i) values block of :func:`cpa_and_hazard`."""
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _power(base: float, exponent: float) -> float:
     """Power with numpy's shortcuts for a scalar exponent (square, sqrt, ...), so that values match numpy's."""
     if exponent == 2.0:
@@ -42,8 +43,52 @@ def _power(base: float, exponent: float) -> float:
     return base**exponent
 
 
+_MARGIN_ABS_M = 1e-9
+_MARGIN_REL = 1e-9
+"""A box is widened by 1 nm + 1e-9 of its largest coordinate; a sample rounds by ~1e-15 of the values it sums."""
+_BOUND_SHRINK = 1.0 - 1e-12
+"""The squared gap is shrunk by this factor: the rounding of its own square and sum can never lift it above a d²."""
+
+
+@njit(cache=True, error_model="numpy")
+def _own_boxes(own: Array, step_s: float, box: Array) -> None:
+    """One candidate's box per node interval into ``box`` (4, n_intervals): lowest, highest north, east.
+
+    ``own`` (4, n_nodes + 1) is its nodes. The box of the Bézier control points, each side moved out by the margin:
+    the Hermite terms of a sample are at most a few times the control points' coordinates (h |v| / 3 is the
+    distance of p_a to p_a + h v / 3), so the margin bounds its rounding.
+    """
+    third = step_s / 3.0
+    for c in range(2):  # north, east
+        # unsigned indices: no negative-index wrap-around, so that LLVM vectorises the loop
+        for a in range(np.uint64(box.shape[1])):
+            b = a + np.uint64(1)
+            x_a, x_b = own[c, a], own[c, b]
+            x1, x2 = x_a + third * own[c + 2, a], x_b - third * own[c + 2, b]
+            lo = min(min(x_a, x1), min(x2, x_b))
+            hi = max(max(x_a, x1), max(x2, x_b))
+            margin = _MARGIN_ABS_M + _MARGIN_REL * max(hi, -lo)
+            box[2 * c, a], box[2 * c + 1, a] = lo - margin, hi + margin
+
+
+@njit(cache=True, error_model="numpy")
+def _target_boxes(targets_north_m: Array, targets_east_m: Array, first: NDArray[np.int64], n_intervals: int) -> Array:
+    """(n_targets, 4, n_intervals) the box of each target's samples on each node interval (inf, −inf: none)."""
+    n_targets = targets_north_m.shape[0]
+    box = np.empty((n_targets, 4, n_intervals))
+    for i in range(n_targets):
+        tn, te = targets_north_m[i], targets_east_m[i]
+        for a in range(n_intervals):
+            lo_n, hi_n, lo_e, hi_e = np.inf, -np.inf, np.inf, -np.inf
+            for j in range(np.uint64(first[a]), np.uint64(first[a + 1])):
+                lo_n, hi_n = min(lo_n, tn[j]), max(hi_n, tn[j])
+                lo_e, hi_e = min(lo_e, te[j]), max(hi_e, te[j])
+            box[i, 0, a], box[i, 1, a], box[i, 2, a], box[i, 3, a] = lo_n, hi_n, lo_e, hi_e
+    return box
+
+
 @njit(cache=True)
-def cpa_and_hazard(own_north_m: Array, own_east_m: Array, own_vn_mps: Array, own_ve_mps: Array, time_s: Array,
+def cpa_and_hazard(nodes: Array, basis: Array, first: NDArray[np.int64], step_s: float, time_s: Array,
                    targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
                    targets_course_rad: Array, own_course_rad: float, safe_distance_m: Array,
                    counted: NDArray[np.bool_], k_coll: float, p_exponent: float, q_exponent: float,
@@ -56,71 +101,140 @@ def cpa_and_hazard(own_north_m: Array, own_east_m: Array, own_vn_mps: Array, own
     where none) and its time (s, nan where none); the tail hazard and its time (0 and nan without a tail). Then
     the (k, i) side the target passes on at the CPA (+1 starboard, −1 port, relative to the own ship's heading
     there, ``own_course_rad`` when it is nearly stopped) and whether the own ship is then ahead of the target's
-    beam (1 µm margin: frame-independent ties). Own arrays are (n_candidates, n_samples + 1),
-    target positions (n_targets, n_samples + 1), the rest per target. The relative speed in C is at least
-    ``speed_floor_mps`` (a close pass while overtaking is no safer).
+    beam (1 µm margin: frame-independent ties). The own ship is given by its prediction's ``nodes``
+    (4, n_nodes + 1, n_candidates) ``step_s`` apart, ``basis`` and ``first`` (``OwnPrediction``), the targets'
+    positions at the samples (n_targets, n_samples + 1), the rest per target. The relative speed in C is at least
+    ``speed_floor_mps`` (a close pass while overtaking is no safer). Every result is that of the same evaluation
+    over all the samples (module docstring).
     """
     floor2 = speed_floor_mps * speed_floor_mps
-    n_cand, n_targets, n_j = own_north_m.shape[0], targets_north_m.shape[0], time_s.shape[0]
+    n_cand, n_targets, n_j = nodes.shape[2], targets_north_m.shape[0], time_s.shape[0]
+    n_intervals = max(nodes.shape[1] - 2, 0) + 1
     out = np.zeros((7, n_cand, n_targets))
     side = np.empty((n_cand, n_targets), dtype=np.int64)
     ahead = np.empty((n_cand, n_targets), dtype=np.bool_)
     t_cos, t_sin = np.cos(targets_course_rad), np.sin(targets_course_rad)
     last = n_j - 1
-    d2 = np.empty(n_j)
-    d2_bits = d2.view(np.int64)  # d² ≥ 0: its bit patterns order as the values do, and integer minima vectorise
+    last_a = n_intervals - 1
+    while first[last_a] > last:
+        last_a -= 1
     half_q = 0.5 * q_exponent
+    b0, b1, b2, b3, s_row, rest_row = basis[0], basis[1], basis[2], basis[3], basis[4], basis[5]
     time_power = np.empty(n_j)  # t_j^p, the same for every candidate and target
     for j in range(n_j):
         time_power[j] = _power(time_s[j], p_exponent)
+    usable = np.empty(n_intervals, dtype=np.bool_)  # the intervals with samples
+    beyond = np.zeros(n_intervals, dtype=np.bool_)  # samples past the interval's end node (s > 1): never pruned
+    for a in range(n_intervals):
+        usable[a] = first[a + 1] > first[a]
+        beyond[a] = usable[a] and basis[4, first[a + 1] - 1] > 1.0
+    target_box = _target_boxes(targets_north_m, targets_east_m, first, n_intervals)
+    own, own_box = np.empty((4, nodes.shape[1])), np.empty((4, n_intervals))
+    own_n, own_e = np.empty(n_j), np.empty(n_j)
+    done = np.empty(n_intervals, dtype=np.bool_)
+    bound = np.empty(n_intervals)
+    bound_bits = bound.view(np.int64)  # bounds ≥ 0: their bit patterns order as the values do (minima vectorise)
+    visits = np.empty(2 * n_intervals + 2, dtype=np.int64)
     for k in range(n_cand):
-        own_n, own_e, own_vn, own_ve = own_north_m[k], own_east_m[k], own_vn_mps[k], own_ve_mps[k]
+        for c in range(nodes.shape[1]):  # this candidate's nodes, contiguous
+            own[0, c], own[1, c], own[2, c], own[3, c] = nodes[0, c, k], nodes[1, c, k], nodes[2, c, k], nodes[3, c, k]
+        _own_boxes(own, step_s, own_box)
+        done[:] = False
         for i in range(n_targets):
-            tn, te = targets_north_m[i], targets_east_m[i]
-            for j in range(n_j):
-                dn, de = tn[j] - own_n[j], te[j] - own_e[j]
-                d2[j] = dn * dn + de * de
-            least = d2_bits[0]
-            for j in range(n_j):
-                least = min(least, d2_bits[j])
-            best = 0
-            while d2_bits[best] != least:
-                best += 1
-            out[0, k, i], out[1, k, i] = np.sqrt(d2[best]), time_s[best]
-            rel_n, rel_e, vn_c, ve_c = tn[best] - own_n[best], te[best] - own_e[best], own_vn[best], own_ve[best]
-            out[4, k, i], out[6, k, i] = np.nan, np.nan
+            tvn, tve = targets_vn_mps[i], targets_ve_mps[i]
+            for a in range(n_intervals):
+                gap_n = max(max(target_box[i, 0, a] - own_box[1, a], own_box[0, a] - target_box[i, 1, a]), 0.0)
+                gap_e = max(max(target_box[i, 2, a] - own_box[3, a], own_box[2, a] - target_box[i, 3, a]), 0.0)
+                bound[a] = 0.0 if beyond[a] else (gap_n * gap_n + gap_e * gap_e) * _BOUND_SHRINK
+            least = bound_bits[0]
+            for a in range(n_intervals):
+                least = min(least, bound_bits[a])
+            start = 0
+            while bound_bits[start] != least:
+                start += 1
             safe2 = safe_distance_m[i] * safe_distance_m[i]
-            rn, re = tn[last] - own_n[last], te[last] - own_e[last]
-            wn, we = targets_vn_mps[i] - own_vn[last], targets_ve_mps[i] - own_ve[last]
-            w2, closing = wn * wn + we * we, -(rn * wn + re * we)
-            if tail_s > 0.0 and w2 > 0.0 and closing > 0.0:
-                t_tail = min(closing / w2, tail_s)
-                cn, ce = rn + wn * t_tail, re + we * t_tail
-                tail_d2 = cn * cn + ce * ce
-                if tail_d2 < d2[best]:
-                    out[0, k, i], out[1, k, i] = np.sqrt(tail_d2), time_s[last] + t_tail
-                    rel_n, rel_e, vn_c, ve_c = cn, ce, own_vn[last], own_ve[last]
-                if counted[i] and tail_d2 <= safe2:
-                    ratio = safe2 / (tail_d2 if tail_d2 >= 1.0 else 1.0)
-                    value = k_coll * max(w2, floor2) * (_power(ratio, half_q)
-                                                        / _power(time_s[last] + t_tail, p_exponent))
-                    out[5, k, i], out[6, k, i] = value, time_s[last] + t_tail
-            # passing geometry at the CPA
-            heading = np.arctan2(ve_c, vn_c) if np.hypot(vn_c, ve_c) > 0.1 else own_course_rad
-            side[k, i] = 1 if wrap_kernel(np.arctan2(rel_e, rel_n) - heading) >= 0.0 else -1
-            ahead[k, i] = (-rel_n * t_cos[i] - rel_e * t_sin[i]) > 1e-6
-            out[2, k, i] = wrap_kernel(np.arctan2(-rel_e, -rel_n) - targets_course_rad[i])
-            if not counted[i] or d2[best] > safe2:
-                continue
-            top, top_j = 0.0, 0
-            for j in range(1, n_j):
-                if d2[j] <= safe2:
-                    rvn, rve = own_vn[j] - targets_vn_mps[i], own_ve[j] - targets_ve_mps[i]
-                    ratio = safe2 / (d2[j] if d2[j] >= 1.0 else 1.0)
-                    rel2 = max(rvn * rvn + rve * rve, floor2)
-                    value = k_coll * rel2 * (_power(ratio, half_q) / time_power[j])
-                    if value > top:
-                        top, top_j = value, j
+            best_d2, best_j, best_a, top, top_j = np.inf, n_j, 0, 0.0, 0
+            # the intervals visited, in three phases: the CPA (the interval of least bound first, then every other
+            # one that might hold a d² as small), the last sample (tail, passing geometry), the hazard (every sample
+            # within d_safe,i, on the intervals that may come within it); a sample's position is made once per
+            # candidate (``done``), here only, with the sampling's expressions
+            visits[0], n_visits, tail_at, pos = start, 1, n_j, 0
+            while pos < n_visits:
+                a = visits[pos]
+                if pos < tail_at and bound[a] > best_d2:
+                    pos += 1
+                    continue
+                if not done[a]:
+                    done[a] = True
+                    n_a, e_a, vn_a, ve_a = own[0, a], own[1, a], own[2, a], own[3, a]
+                    n_b, e_b, vn_b, ve_b = own[0, a + 1], own[1, a + 1], own[2, a + 1], own[3, a + 1]
+                    for j in range(np.uint64(first[a]), np.uint64(first[a + 1])):
+                        h00, h10, h01, h11 = b0[j], b1[j], b2[j], b3[j]
+                        own_n[j] = hermite_point(h00, h10, h01, h11, n_a, vn_a, n_b, vn_b)
+                        own_e[j] = hermite_point(h00, h10, h01, h11, e_a, ve_a, e_b, ve_b)
+                if pos < tail_at:
+                    for j in range(first[a], first[a + 1]):
+                        dn, de = targets_north_m[i, j] - own_n[j], targets_east_m[i, j] - own_e[j]
+                        d2 = dn * dn + de * de
+                        if d2 < best_d2 or (d2 == best_d2 and j < best_j):
+                            best_d2, best_j, best_a = d2, j, a
+                    if pos == 0:  # then every other interval whose bound does not exceed this least d², in order
+                        for c in range(n_intervals):
+                            if bound[c] <= best_d2 and c != start and usable[c]:  # rarely: a predictable branch
+                                visits[n_visits] = c
+                                n_visits += 1
+                        tail_at = n_visits
+                        visits[n_visits] = last_a
+                        n_visits += 1
+                elif pos == tail_at:
+                    if best_j == n_j:  # no sample compares (not a number; every interval was searched): the first
+                        best_j, best_a = 0, 0
+                    vn_c = hermite_rate(s_row[best_j], rest_row[best_j], own[2, best_a], own[2, best_a + 1])
+                    ve_c = hermite_rate(s_row[best_j], rest_row[best_j], own[3, best_a], own[3, best_a + 1])
+                    out[0, k, i], out[1, k, i] = np.sqrt(best_d2), time_s[best_j]
+                    rel_n, rel_e = targets_north_m[i, best_j] - own_n[best_j], targets_east_m[i, best_j] - own_e[best_j]
+                    out[4, k, i], out[6, k, i] = np.nan, np.nan
+                    last_vn = hermite_rate(s_row[last], rest_row[last], own[2, last_a], own[2, last_a + 1])
+                    last_ve = hermite_rate(s_row[last], rest_row[last], own[3, last_a], own[3, last_a + 1])
+                    rn, re = targets_north_m[i, last] - own_n[last], targets_east_m[i, last] - own_e[last]
+                    wn, we = tvn - last_vn, tve - last_ve
+                    w2, closing = wn * wn + we * we, -(rn * wn + re * we)
+                    if tail_s > 0.0 and w2 > 0.0 and closing > 0.0:
+                        t_tail = min(closing / w2, tail_s)
+                        cn, ce = rn + wn * t_tail, re + we * t_tail
+                        tail_d2 = cn * cn + ce * ce
+                        if tail_d2 < best_d2:
+                            out[0, k, i], out[1, k, i] = np.sqrt(tail_d2), time_s[last] + t_tail
+                            rel_n, rel_e, vn_c, ve_c = cn, ce, last_vn, last_ve
+                        if counted[i] and tail_d2 <= safe2:
+                            ratio = safe2 / (tail_d2 if tail_d2 >= 1.0 else 1.0)
+                            value = k_coll * max(w2, floor2) * (_power(ratio, half_q)
+                                                                / _power(time_s[last] + t_tail, p_exponent))
+                            out[5, k, i], out[6, k, i] = value, time_s[last] + t_tail
+                    # passing geometry at the CPA
+                    heading = np.arctan2(ve_c, vn_c) if np.hypot(vn_c, ve_c) > 0.1 else own_course_rad
+                    side[k, i] = 1 if wrap_kernel(np.arctan2(rel_e, rel_n) - heading) >= 0.0 else -1
+                    ahead[k, i] = (-rel_n * t_cos[i] - rel_e * t_sin[i]) > 1e-6
+                    out[2, k, i] = wrap_kernel(np.arctan2(-rel_e, -rel_n) - targets_course_rad[i])
+                    if counted[i] and best_d2 <= safe2:  # the hazard over the samples
+                        for c in range(n_intervals):
+                            if bound[c] <= safe2 and usable[c]:
+                                visits[n_visits] = c
+                                n_visits += 1
+                else:
+                    vn_a, vn_b, ve_a, ve_b = own[2, a], own[2, a + 1], own[3, a], own[3, a + 1]
+                    for j in range(max(first[a], 1), first[a + 1]):
+                        dn, de = targets_north_m[i, j] - own_n[j], targets_east_m[i, j] - own_e[j]
+                        d2 = dn * dn + de * de
+                        if d2 <= safe2:
+                            rvn = hermite_rate(s_row[j], rest_row[j], vn_a, vn_b) - tvn
+                            rve = hermite_rate(s_row[j], rest_row[j], ve_a, ve_b) - tve
+                            ratio = safe2 / (d2 if d2 >= 1.0 else 1.0)
+                            rel2 = max(rvn * rvn + rve * rve, floor2)
+                            value = k_coll * rel2 * (_power(ratio, half_q) / time_power[j])
+                            if value > top:
+                                top, top_j = value, j
+                pos += 1
             if top > 0.0:
                 out[3, k, i], out[4, k, i] = top, time_s[top_j]
     return out, side, ahead

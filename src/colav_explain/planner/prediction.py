@@ -9,14 +9,16 @@ and LOS brings the track back onto the route (Hagen et al. 2022). The second con
 overtaking: alongside a slightly slower vessel the range opens while it is still ahead, and returning then
 crossed its bow. Positions are sampled on the cost grid
 (``sample_step_s``) by cubic Hermite interpolation between the integration nodes, which uses each node's
-position and velocity. The rollout is one compiled kernel (numba) looping over candidates; it calls the
-simulator's own one-ship kernels (``guide_kernel``, ``rk4_from_velocity``), so prediction and simulation share code.
+position and velocity; the prediction keeps the nodes and makes the samples only when they are read
+(:class:`OwnPrediction`): the planner's CPA kernel (``planner.cpa``) evaluates the few it needs itself.
+The rollout is one compiled kernel (numba) looping over candidates; it calls the simulator's own one-ship
+kernels (``guide_kernel``, ``rk4_from_velocity``), so prediction and simulation share code.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from numba import njit
@@ -31,18 +33,70 @@ Array = NDArray[np.float64]
 
 @dataclass(frozen=True, slots=True, eq=False)
 class OwnPrediction:
-    """Predicted own-ship motion per candidate on the cost grid: arrays of shape (n_candidates, n_samples + 1)."""
+    """Predicted own-ship motion per candidate: the integration nodes, and the cost grid's samples from them.
+
+    The samples (``north_m``, ``east_m``, ``velocity_north_mps``, ``velocity_east_mps``: read-only arrays of shape
+    (n_candidates, n_samples + 1)) are the cubic Hermite interpolation of ``nodes`` with ``basis``
+    (:func:`hermite_samples`). They are computed on first use and then kept (``_samples``, the one cached value: a
+    pure function of the fields, never part of equality or of a pickle); the planner itself reads only the nodes.
+    """
 
     time_s: Array
     """Sample times relative to the planning time, shape (n_samples + 1,), starting at 0."""
-    north_m: Array
-    east_m: Array
-    velocity_north_mps: Array
-    velocity_east_mps: Array
+    nodes: Array
+    """(4, n_nodes + 1, n_candidates) north, east (m), velocity north, east (m/s) at the integration nodes."""
+    basis: Array
+    """(6, n_samples + 1) the Hermite basis of every sample on its node interval (:func:`_hermite_basis`)."""
+    first_sample: NDArray[np.int64]
+    """(n_nodes + 1,) the samples of node interval a are first_sample[a] <= j < first_sample[a + 1]."""
+    step_s: float
+    """The integration step between the nodes (s)."""
     return_time_s: Array
     """When each candidate's offset is released and the track returns to the route (inf: never)."""
     answered: NDArray[np.bool_]
     """(n_targets,) the targets whose passing released the offsets (the others were not waited for)."""
+    _samples: Array | None = field(default=None, init=False, repr=False, compare=False)
+
+    def samples(self) -> Array:
+        """(4, n_candidates, n_samples + 1) positions and velocities on the cost grid, read-only (kept once made)."""
+        out = self._samples
+        if out is None:
+            out = hermite_samples(self.nodes, self.basis, self.first_sample)
+            out.setflags(write=False)
+            object.__setattr__(self, "_samples", out)
+        return out
+
+    @property
+    def north_m(self) -> Array:
+        """(n_candidates, n_samples + 1) north position (m) at the samples."""
+        return self.samples()[0]
+
+    @property
+    def east_m(self) -> Array:
+        """(n_candidates, n_samples + 1) east position (m) at the samples."""
+        return self.samples()[1]
+
+    @property
+    def velocity_north_mps(self) -> Array:
+        """(n_candidates, n_samples + 1) north velocity (m/s) at the samples."""
+        return self.samples()[2]
+
+    @property
+    def velocity_east_mps(self) -> Array:
+        """(n_candidates, n_samples + 1) east velocity (m/s) at the samples."""
+        return self.samples()[3]
+
+    def __getstate__(self) -> tuple[object, ...]:
+        """The fields without the cached samples (a pickle holds the nodes only)."""
+        return (self.time_s, self.nodes, self.basis, self.first_sample, self.step_s, self.return_time_s,
+                self.answered)
+
+    def __setstate__(self, state: tuple[object, ...]) -> None:
+        """Restore the fields of :meth:`__getstate__`; the samples are made again on first use."""
+        names = ("time_s", "nodes", "basis", "first_sample", "step_s", "return_time_s", "answered")
+        for name, value in zip(names, state, strict=True):
+            object.__setattr__(self, name, value)
+        object.__setattr__(self, "_samples", None)
 
 
 _LANES = 8
@@ -105,6 +159,40 @@ def _hermite_basis(step_s: float, sample_s: float, n_nodes: int, n_samples: int)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def hermite_point(h00: float, h10: float, h01: float, h11: float, x_a: float, v_a: float, x_b: float,
+                  v_b: float) -> float:
+    """One coordinate of a sample from its basis values (``_hermite_basis`` rows 0-3) and the interval's ends."""
+    return h00 * x_a + h10 * v_a + h01 * x_b + h11 * v_b
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def hermite_rate(w: float, w0: float, v_a: float, v_b: float) -> float:
+    """One rate (velocity, linear between the nodes) of a sample from its basis rows 4, 5 (s, 1 − s)."""
+    return w0 * v_a + w * v_b
+
+
+@njit(cache=True, error_model="numpy")
+def hermite_samples(nodes: Array, basis: Array, first: NDArray[np.int64]) -> Array:
+    """(4, n_candidates, n_samples + 1) positions and velocities on the cost grid from the (4, n_nodes + 1, n) nodes."""
+    n_cand, n_intervals = nodes.shape[2], max(nodes.shape[1] - 2, 0) + 1
+    out = np.empty((4, n_cand, basis.shape[1]))
+    b0, b1, b2, b3, b4, b5 = basis[0], basis[1], basis[2], basis[3], basis[4], basis[5]
+    for k in range(n_cand):
+        o0, o1, o2, o3 = out[0, k], out[1, k], out[2, k], out[3, k]
+        for a in range(n_intervals):
+            n_a, e_a, vn_a, ve_a = nodes[0, a, k], nodes[1, a, k], nodes[2, a, k], nodes[3, a, k]
+            n_b, e_b, vn_b, ve_b = nodes[0, a + 1, k], nodes[1, a + 1, k], nodes[2, a + 1, k], nodes[3, a + 1, k]
+            # unsigned sample indices: no negative-index wrap-around, so that LLVM vectorises the loop
+            for j in range(np.uint64(first[a]), np.uint64(first[a + 1])):
+                h00, h10, h01, h11, w, w0 = b0[j], b1[j], b2[j], b3[j], b4[j], b5[j]
+                o0[j] = hermite_point(h00, h10, h01, h11, n_a, vn_a, n_b, vn_b)
+                o1[j] = hermite_point(h00, h10, h01, h11, e_a, ve_a, e_b, ve_b)
+                o2[j] = hermite_rate(w, w0, vn_a, vn_b)
+                o3[j] = hermite_rate(w, w0, ve_a, ve_b)
+    return out
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def _advance(north: Array, east: Array, course: Array, cos_course: Array, sin_course: Array, speed: Array,
              course_cmd: Array, speed_cmd: Array, constants: tuple[float, float, float, float, float], step_s: float,
              large_turns: bool) -> None:
@@ -123,9 +211,9 @@ def _rollout(north_m: float, east_m: float, course_rad: float, speed_mps: float,
              legs: Array, lookahead_m: float, acceptance_radius_m: float, speed_ref_mps: float,
              constants: tuple[float, float, float, float, float], course_offsets_rad: Array, speed_factors: Array,
              targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
-             safe_distance_m: Array, answered: NDArray[np.bool_], step_s: float, sample_s: float, n_nodes: int,
-             n_samples: int) -> tuple[Array, Array]:
-    """Positions and velocities (4, n_candidates, n_samples + 1) and return times; see :func:`predict_own`.
+             safe_distance_m: Array, answered: NDArray[np.bool_], step_s: float,
+             n_nodes: int) -> tuple[Array, Array]:
+    """The nodes (4, n_nodes + 1, n_candidates: north, east, vn, ve) and the return times; see :func:`predict_own`.
 
     Only the ``answered`` targets hold the offsets. The candidates advance in lock-step: at each node a scalar
     pass over them (node, LOS and leg switching, release of the offset), then one RK4 step of all of them
@@ -138,7 +226,6 @@ def _rollout(north_m: float, east_m: float, course_rad: float, speed_mps: float,
     for i in range(targets_north_m.shape[0]):
         any_answered = any_answered or answered[i]
     safe2 = safe_distance_m * safe_distance_m
-    basis, first = _hermite_basis(step_s, sample_s, n_nodes, n_samples)
     north, east, course = np.full(n_lanes, north_m), np.full(n_lanes, east_m), np.full(n_lanes, course_rad)
     cos_course, sin_course = np.full(n_lanes, np.cos(course_rad)), np.full(n_lanes, np.sin(course_rad))
     speed, active_leg = np.full(n_lanes, speed_mps), np.full(n_cand, leg)
@@ -173,21 +260,7 @@ def _rollout(north_m: float, east_m: float, course_rad: float, speed_mps: float,
         else:
             _advance(north, east, course, cos_course, sin_course, speed, course_cmd, speed_cmd, constants, step_s,
                      True)
-    out = np.empty((4, n_cand, n_samples + 1))
-    b0, b1, b2, b3, b4, b5 = basis[0], basis[1], basis[2], basis[3], basis[4], basis[5]
-    for k in range(n_cand):
-        o0, o1, o2, o3 = out[0, k], out[1, k], out[2, k], out[3, k]
-        for a in range(max(n_nodes - 1, 0) + 1):
-            n_a, e_a, vn_a, ve_a = nodes[0, a, k], nodes[1, a, k], nodes[2, a, k], nodes[3, a, k]
-            n_b, e_b, vn_b, ve_b = nodes[0, a + 1, k], nodes[1, a + 1, k], nodes[2, a + 1, k], nodes[3, a + 1, k]
-            # unsigned sample indices: no negative-index wrap-around, so that LLVM vectorises the loop
-            for j in range(np.uint64(first[a]), np.uint64(first[a + 1])):
-                h00, h10, h01, h11, w, w0 = b0[j], b1[j], b2[j], b3[j], b4[j], b5[j]
-                o0[j] = h00 * n_a + h10 * vn_a + h01 * n_b + h11 * vn_b
-                o1[j] = h00 * e_a + h10 * ve_a + h01 * e_b + h11 * ve_b
-                o2[j] = w0 * vn_a + w * vn_b
-                o3[j] = w0 * ve_a + w * ve_b
-    return out, return_time
+    return nodes, return_time
 
 
 def predict_own(north_m: float, east_m: float, course_rad: float, speed_mps: float, leg: int,
@@ -220,22 +293,22 @@ def predict_own(north_m: float, east_m: float, course_rad: float, speed_mps: flo
             again = None
         else:
             offsets, factors = offsets[again], factors[again]
-    rolled, return_time = _rollout(
+    nodes, return_time = _rollout(
         float(north_m), float(east_m), float(course_rad), float(speed_mps), int(leg), *route.kernel_args(),
         float(route.speed_mps), model_constants(model), offsets, factors, f64(targets_north_m), f64(targets_east_m),
-        f64(targets_vn_mps), f64(targets_ve_mps), f64(safe_distance_m), answered, float(h),
-        float(params.sample_step_s), n_nodes, int(params.n_samples))
+        f64(targets_vn_mps), f64(targets_ve_mps), f64(safe_distance_m), answered, float(h), n_nodes)
     if earlier is not None and again is not None:
-        merged = np.array((earlier.north_m, earlier.east_m, earlier.velocity_north_mps, earlier.velocity_east_mps))
-        merged[:, again] = rolled
+        merged = earlier.nodes.copy()
+        merged[:, :, again] = nodes
         merged_return = earlier.return_time_s.copy()
         merged_return[again] = return_time
-        rolled, return_time = merged, merged_return
+        nodes, return_time = merged, merged_return
+    basis, first = _hermite_basis(float(h), float(params.sample_step_s), n_nodes, int(params.n_samples))
     time_s: Array = np.asarray(np.arange(params.n_samples + 1) * params.sample_step_s, dtype=np.float64)
     answered = answered.copy()
-    for a in (time_s, rolled, return_time, answered):
+    for a in (time_s, nodes, basis, first, return_time, answered):
         a.setflags(write=False)
-    return OwnPrediction(time_s, rolled[0], rolled[1], rolled[2], rolled[3], return_time, answered)
+    return OwnPrediction(time_s, nodes, basis, first, float(h), return_time, answered)
 
 
 @njit(cache=True)
