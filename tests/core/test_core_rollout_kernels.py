@@ -1,7 +1,7 @@
 """The rollout's trigonometry-free kernels against the C library, and the rollout against a plain stepping loop.
 
 The own-ship rollout carries (cos χ, sin χ) from step to step, rotating it by Taylor polynomials of each stage's
-turn (``turn_kernel``), takes the LOS direction from the leg's cos/sin by algebra (``los_direction_kernel``), and
+turn (``turn_kernel``), takes the LOS direction from the leg's cos/sin by algebra (``los_direction_from_cross``), and
 wraps angles without a division branch (``wrap_kernel``): each is checked here against the C library's cos, sin
 and atan (Python's ``math``) and numpy's modulo, over generated angles and rates. Tolerances: one rotation
 cos χ cos δ − sin χ sin δ rounds three times (≤ 1.5 ulp of 1 ≈ 3.3e-16) on top of the polynomials' ≤ 1 ulp, so
@@ -24,8 +24,8 @@ from colav_explain.sim.guidance import (
     active_leg_kernel,
     guide_kernel,
     leg_done_kernel,
+    leg_kernel,
     los_direction_from_cross,
-    los_direction_kernel,
     los_kernel,
 )
 from colav_explain.sim.vessel_models import (
@@ -80,7 +80,7 @@ def test_los_direction_by_algebra_matches_cos_sin_of_alpha_minus_atan(north, eas
     route = RouteGeometry.from_waypoints(((10.0, -20.0), (10.0 + 8000.0 * math.cos(a), -20.0 + 8000.0 * math.sin(a))),
                                          7.0, lookahead, 30.0)
     course = los_kernel(route.legs, lookahead, north, east, 0)
-    cos_d, sin_d = los_direction_kernel(route.legs, lookahead, north, east, 0)
+    cos_d, sin_d = los_direction_from_cross(route.legs, lookahead, 0, leg_kernel(route.legs, 0, north, east)[1])
     assert abs(cos_d - math.cos(course)) <= 1e-15
     assert abs(sin_d - math.sin(course)) <= 1e-15
     assert abs(math.hypot(cos_d, sin_d) - 1.0) <= 1e-15

@@ -114,13 +114,6 @@ def los_direction_from_cross(legs: Array, lookahead_m: float, leg: int, cross_m:
     return (ca + x * sa) * scale, (sa - x * ca) * scale
 
 
-@njit(cache=True, inline="always", error_model="numpy")
-def los_direction_kernel(legs: Array, lookahead_m: float, north_m: float, east_m: float,
-                         leg: int) -> tuple[float, float]:
-    """The direction (cos χ_d, sin χ_d) of the LOS course reference of :func:`los_kernel`, without trigonometry."""
-    return los_direction_from_cross(legs, lookahead_m, leg, leg_kernel(legs, leg, north_m, east_m)[1])
-
-
 @njit(cache=True, inline="always")
 def leg_done_kernel(legs: Array, acceptance_radius_m: float, north_m: float, east_m: float, leg: int) -> bool:
     """Whether a ship on leg ``leg`` switches to the next one: not the last leg, along-track >= length − R_a."""
