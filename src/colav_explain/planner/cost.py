@@ -107,12 +107,16 @@ def frozen(*arrays: NDArray) -> tuple[NDArray, ...]:
 def _rules(cpa: Array, side: NDArray[np.int64], crosses_ahead: NDArray[np.bool_], aspect_cpa: Array,
            situation: NDArray[np.int64], relative_bearing_rad: Array, aspect_rad: Array, assessed: NDArray[np.bool_],
            stand_on_stage: NDArray[np.int64], contact_m: Array, course_offsets_rad: Array,
-           maneuvering: NDArray[np.bool_], band: float) -> NDArray[np.int64]:
-    """The (2, k, i) violation and transition codes, rule by rule; a later rule overrides an earlier one."""
+           maneuvering: NDArray[np.bool_], band: float, columns: NDArray[np.bool_], codes: NDArray[np.int64]) -> None:
+    """The (2, k, i) violation and transition codes, rule by rule; a later rule overrides an earlier one.
+
+    Only the targets ``columns`` selects, into their columns of ``codes`` (the others are left as they are).
+    """
     n_cand, n_targets = cpa.shape
-    codes = np.empty((2, n_cand, n_targets), dtype=np.int64)
     violation, transition = codes[0], codes[1]
     for i in range(n_targets):
+        if not columns[i]:
+            continue
         sit, close = situation[i], assessed[i]
         head_on, give_way = sit == enc.HEAD_ON, sit == enc.CROSSING_GIVE_WAY
         # Rule 17: keep course and speed at 17(a)(i); never to port for a vessel on the port side (17(c)), also
@@ -164,11 +168,22 @@ def _rules(cpa: Array, side: NDArray[np.int64], crosses_ahead: NDArray[np.bool_]
             if keep and not maneuvering[k]:
                 t = NO_TRANSITION
             transition[k, i] = t
-    return codes
 
 
 def _f64(a: Array) -> Array:
     return np.ascontiguousarray(a, dtype=np.float64)
+
+
+MeasureBlocks = tuple[Array, NDArray[np.int64], NDArray[np.bool_], NDArray[np.int64]]
+"""The blocks :func:`measure` fills: (7, k, i) values (rows ``cpa.CPA_M`` …), (k, i) side and ahead, (2, k, i) the
+violation and transition codes."""
+
+
+def measure_blocks(n_candidates: int, n_targets: int) -> MeasureBlocks:
+    """Unset blocks for :func:`measure` to fill, column by column (:func:`measures` then freezes them)."""
+    shape = (n_candidates, n_targets)
+    return (np.empty((7, *shape)), np.empty(shape, dtype=np.int64), np.empty(shape, dtype=np.bool_),
+            np.empty((2, *shape), dtype=np.int64))
 
 
 @njit(cache=True)
@@ -178,26 +193,33 @@ def _measure_kernel(nodes: Array, basis: Array, first: NDArray[np.int64], step_s
                     counted: NDArray[np.bool_], k_coll: float, p_exponent: float, q_exponent: float,
                     speed_floor_mps: float, tail_s: float, situation: NDArray[np.int64], relative_bearing_rad: Array,
                     aspect_rad: Array, assessed: NDArray[np.bool_], stand_on_stage: NDArray[np.int64],
-                    contact_m: Array, course_offsets_rad: Array, maneuvering: NDArray[np.bool_],
-                    band: float) -> tuple[Array, NDArray[np.int64], NDArray[np.bool_], NDArray[np.int64]]:
-    """``cpa_and_hazard`` then ``_rules`` in one call: the values block, side, ahead and the codes block."""
-    values, side, ahead = cpa_and_hazard(nodes, basis, first, step_s, time_s, targets_north_m,
-                                         targets_east_m, targets_vn_mps, targets_ve_mps, targets_course_rad,
-                                         own_course_rad, safe_distance_m, counted, k_coll, p_exponent, q_exponent,
-                                         speed_floor_mps, tail_s)
-    codes = _rules(values[CPA_M], side, ahead, values[ASPECT_RAD], situation, relative_bearing_rad, aspect_rad,
-                   assessed, stand_on_stage, contact_m, course_offsets_rad, maneuvering, band)
-    return values, side, ahead, codes
+                    contact_m: Array, course_offsets_rad: Array, maneuvering: NDArray[np.bool_], band: float,
+                    columns: NDArray[np.bool_], values: Array, side: NDArray[np.int64], ahead: NDArray[np.bool_],
+                    codes: NDArray[np.int64]) -> None:
+    """``cpa_and_hazard`` then ``_rules`` in one call, for the targets ``columns`` selects, into their columns."""
+    got, got_side, got_ahead = cpa_and_hazard(nodes, basis, first, step_s, time_s, targets_north_m, targets_east_m,
+                                              targets_vn_mps, targets_ve_mps, targets_course_rad, own_course_rad,
+                                              safe_distance_m, counted, k_coll, p_exponent, q_exponent,
+                                              speed_floor_mps, tail_s, columns)
+    _rules(got[CPA_M], got_side, got_ahead, got[ASPECT_RAD], situation, relative_bearing_rad, aspect_rad, assessed,
+           stand_on_stage, contact_m, course_offsets_rad, maneuvering, band, columns, codes)
+    for k in range(got.shape[1]):
+        for i in range(columns.shape[0]):
+            if columns[i]:
+                for row in range(7):
+                    values[row, k, i] = got[row, k, i]
+                side[k, i], ahead[k, i] = got_side[k, i], got_ahead[k, i]
 
 
-def measure(pred: OwnPrediction, targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array,
-            targets_ve_mps: Array, targets_course_rad: Array, safe_distance_m: Array, contact_m: Array,
-            relevant: NDArray[np.bool_],
-            encounter: enc.Encounter, own_course_rad: float, course_offsets_rad: Array,
-            params: SbmpcParams, assessed: NDArray[np.bool_], stand_on_stage: NDArray[np.int64],
-            maneuvering: NDArray[np.bool_], speed_ref_mps: float = 0.0) -> Measures:
+def measure(blocks: MeasureBlocks, columns: NDArray[np.bool_], pred: OwnPrediction, targets_north_m: Array,
+            targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array, targets_course_rad: Array,
+            safe_distance_m: Array, contact_m: Array, relevant: NDArray[np.bool_], encounter: enc.Encounter,
+            own_course_rad: float, course_offsets_rad: Array, params: SbmpcParams, assessed: NDArray[np.bool_],
+            stand_on_stage: NDArray[np.int64], maneuvering: NDArray[np.bool_], speed_ref_mps: float = 0.0) -> None:
     """Evaluate CPA, passing geometry, hazard, violations and transitions for every candidate × target.
 
+    Only the targets ``columns`` selects, into their columns of ``blocks`` (:func:`measure_blocks`); the others are
+    left as they are (each target's columns depend on that target alone, so the blocks can be filled in parts).
     ``contact_m`` is the CPA below which the hulls touch ((L_own + L_i) / 2). ``relevant`` masks the targets
     counted in the hazard (every target); ``assessed`` the COLREG-assessed ones, whose violations and
     transitions are judged for every candidate whatever its own CPA; ``stand_on_stage`` is the Rule 17 stage
@@ -206,12 +228,18 @@ def measure(pred: OwnPrediction, targets_north_m: Array, targets_east_m: Array, 
     """
     # CPA along each prediction, passing geometry at CPA and hazard C R of the relevant targets (planner.cpa), then
     # the rules: one compiled call
-    values, side, ahead, codes = frozen(*_measure_kernel(
+    _measure_kernel(
         pred.nodes, pred.basis, pred.first_sample, pred.step_s, pred.time_s, targets_north_m,
         targets_east_m, targets_vn_mps, targets_ve_mps, _f64(targets_course_rad), float(own_course_rad),
         safe_distance_m, relevant, params.k_coll, params.p_exponent, params.q_exponent, float(speed_ref_mps),
         params.horizon_s, encounter.situation, encounter.relative_bearing_rad, encounter.aspect_rad, assessed,
-        stand_on_stage, _f64(contact_m), _f64(course_offsets_rad), maneuvering, float(params.side_deadband_rad)))
+        stand_on_stage, _f64(contact_m), _f64(course_offsets_rad), maneuvering, float(params.side_deadband_rad),
+        columns, *blocks)
+
+
+def measures(blocks: MeasureBlocks) -> Measures:
+    """The filled blocks of :func:`measure`, made read-only, as :class:`Measures` (row views)."""
+    values, side, ahead, codes = frozen(*blocks)
     return Measures(cpa_m=values[CPA_M], tcpa_s=values[TCPA_S], side_at_cpa=side, crosses_ahead=ahead,
                     violation=codes[0], transition=codes[1], hazard=values[HAZARD],
                     hazard_time_s=values[HAZARD_TIME_S], tail_hazard=values[TAIL_HAZARD],

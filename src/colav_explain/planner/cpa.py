@@ -92,8 +92,8 @@ def cpa_and_hazard(nodes: Array, basis: Array, first: NDArray[np.int64], step_s:
                    targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
                    targets_course_rad: Array, own_course_rad: float, safe_distance_m: Array,
                    counted: NDArray[np.bool_], k_coll: float, p_exponent: float, q_exponent: float,
-                   speed_floor_mps: float = 0.0,
-                   tail_s: float = 0.0) -> tuple[Array, NDArray[np.int64], NDArray[np.bool_]]:
+                   speed_floor_mps: float = 0.0, tail_s: float = 0.0,
+                   measured: NDArray[np.bool_] | None = None) -> tuple[Array, NDArray[np.int64], NDArray[np.bool_]]:
     """CPA, passing geometry and hazard of every candidate (k) × target (i).
 
     Returns the (7, k, i) values block, its rows named by the constants above: the CPA distance (m) and time
@@ -105,7 +105,8 @@ def cpa_and_hazard(nodes: Array, basis: Array, first: NDArray[np.int64], step_s:
     (4, n_nodes + 1, n_candidates) ``step_s`` apart, ``basis`` and ``first`` (``OwnPrediction``), the targets'
     positions at the samples (n_targets, n_samples + 1), the rest per target. The relative speed in C is at least
     ``speed_floor_mps`` (a close pass while overtaking is no safer). Every result is that of the same evaluation
-    over all the samples (module docstring).
+    over all the samples (module docstring). ``measured`` (default: all) selects the targets evaluated; the
+    others' columns are left 0 (values) and unset (side, ahead): each target's columns depend on that target alone.
     """
     floor2 = speed_floor_mps * speed_floor_mps
     n_cand, n_targets, n_j = nodes.shape[2], targets_north_m.shape[0], time_s.shape[0]
@@ -141,6 +142,8 @@ def cpa_and_hazard(nodes: Array, basis: Array, first: NDArray[np.int64], step_s:
         _own_boxes(own, step_s, own_box)
         done[:] = False
         for i in range(n_targets):
+            if measured is not None and not measured[i]:
+                continue
             tvn, tve = targets_vn_mps[i], targets_ve_mps[i]
             for a in range(n_intervals):
                 gap_n = max(max(target_box[i, 0, a] - own_box[1, a], own_box[0, a] - target_box[i, 1, a]), 0.0)

@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 from colav_explain.planner import cost as costs
 from colav_explain.planner import encounter as enc
 from colav_explain.planner.cost import Measures
+from colav_explain.planner.cpa import HAZARD, TAIL_HAZARD
 from colav_explain.planner.encounter import Encounter
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.prediction import OwnPrediction, predict_own, predict_targets
@@ -230,9 +231,9 @@ play, or passed before and not assessed again; kept through an inactive plan).""
 HELD_SITUATION, HELD_STAGE, WAS_PASSED, WAS_IN_PLAY = range(4)
 """Rows of the memory block (:func:`_memory_rows`): the situation code held for each target (−1: none), its Rule 17
 stage held, and 1 for a target passed after being in play, or in play, at the last plan."""
-ANSWERED, HAZARD_ONLY, STAYS_IN_PLAY = range(3)
-"""Rows of the decision's flags (:func:`_decide_kernel`): the targets that hold the maneuver (assessed or a hazard,
-the tail beyond the horizon included); hazard-only; in play in the memory out (assessed or hazard-only)."""
+HAZARD_ONLY, STAYS_IN_PLAY = range(2)
+"""Rows of the decision's flags (:func:`_decide_kernel`): hazard-only; in play in the memory out (assessed or
+hazard-only)."""
 
 
 @lru_cache(maxsize=64)
@@ -494,50 +495,70 @@ def _judge_hazards(hazard: Array, hazard_time_s: Array, tail_hazard: Array, tail
 
 
 @njit(cache=True)
+def _answering(measured: Array, assessed: NDArray[np.bool_],
+               held_in_play: NDArray[np.bool_]) -> tuple[bool, NDArray[np.bool_]]:
+    """The targets that hold the maneuver, and whether some of them are not assessed (the rollout runs again).
+
+    Every target in play: assessed, held in play from the last plan, or inside d_safe,i within the horizon for some
+    candidate (a hazard > 0); once one is, also the targets seen only through the tail beyond the horizon (they are in
+    play at the next plan, and a maneuver that returned before them would be dropped then). Hazard-only targets
+    hold the maneuver until they are passed, as the assessed ones do. Reads only the columns of ``measured`` (the
+    values block of ``cost.measure``) of the targets not assessed: the answer does not depend on the others'.
+    """
+    hazard, tail_hazard = measured[HAZARD], measured[TAIL_HAZARD]
+    n_cand, n = hazard.shape
+    answered = assessed.copy()
+    tails = False
+    for i in range(n):
+        tails = tails or assessed[i]
+        if not assessed[i]:
+            answered[i] = held_in_play[i]
+            for k in range(n_cand):
+                answered[i] = answered[i] or hazard[k, i] > 0.0
+            tails = tails or answered[i]
+    again = False
+    for i in range(n):
+        if not assessed[i]:
+            if tails:
+                for k in range(n_cand):
+                    answered[i] = answered[i] or tail_hazard[k, i] > 0.0
+            again = again or answered[i]
+    return again, answered
+
+
+@njit(cache=True)
 def _decide_kernel(hazard: Array, hazard_time_s: Array, tail_hazard: Array, tail_time_s: Array, cpa_m: Array,
                    side_at_cpa: NDArray[np.int64], crosses_ahead: NDArray[np.bool_], aspect_at_cpa_rad: Array,
                    violation: NDArray[np.int64], transition: NDArray[np.int64], codes: NDArray[np.int64],
                    values: Array, flags: NDArray[np.bool_], course_offsets_rad: Array,
                    speed_factors: Array, maneuvering: NDArray[np.bool_], keep_index: int,
                    last: tuple[float, float], recent: bool, weights: tuple[float, ...]
-                   ) -> tuple[bool, int, bool, NDArray[np.bool_], NDArray[np.int64], Array, NDArray[np.int64], Array]:
+                   ) -> tuple[int, bool, NDArray[np.bool_], NDArray[np.int64], Array, NDArray[np.int64], Array]:
     """From the measures (``cost.measure``) to the choice, in one call (items 14–21 of docs/planner.md).
 
-    1. The targets that hold the maneuver (``ANSWERED``): every target in play, the ones seen only through the tail
-       beyond the horizon included (they are in play at the next plan, and a maneuver that returned before them
-       would be dropped then). Returns ``again`` when some of them are not assessed: hazard-only targets also hold
-       the maneuver until they are passed, so the caller rolls out again and calls this once more (then ignoring it).
-    2. The hazards the costs count (:func:`_judge_hazards`); when Rule 17(a)(i) turns out not to bind because keeping
+    The targets that hold the maneuver (:func:`_answering`) are known by now (the rollout ran with them).
+
+    1. The hazards the costs count (:func:`_judge_hazards`); when Rule 17(a)(i) turns out not to bind because keeping
        course and speed runs into another target's hazard (the own ship acts anyway), 17(a)(i) is lifted to none and
        the same predictions and CPAs are judged again (``cost._rules``: only the violations and transitions change).
-    3. Port turns towards hazard-only targets on a collision course (straight-line CPA inside the Rule 7 ring
+    2. Port turns towards hazard-only targets on a collision course (straight-line CPA inside the Rule 7 ring
        d_close,i that only the time window keeps from assessment; Rule 14(a), 17(c); ``cost._port_turns_against``),
        and no "switching sides" with an overtaker outside d_close,i (``cost._without_side_switches_far_astern``).
-    4. Active when a target is assessed or hazard-only or the last change is recent (``last`` are the memory's
+    3. Active when a target is assessed or hazard-only or the last change is recent (``last`` are the memory's
        offsets, ``recent`` that test); while a maneuver is in force, leaving it pays the switching cost, not at the
        plan where a speed reduction is released (Rule 8(e): a target in play first passed and clear, the next action
        chosen afresh). The seven terms (``cost._terms_kernel``) and the cheapest candidate (:func:`_choose`).
 
     ``codes``, ``values``, ``flags`` are :func:`_assess_kernel`'s blocks, ``weights`` :func:`_packed`'s. Returns
-    ``again``, the chosen index, ``active``, the (3, n) flags ``ANSWERED`` … ``STAYS_IN_PLAY``, the (n,) costed Rule
-    17 stages, the (2, k, n) counted hazards and their times, the (2, k, n) violation and transition codes and the
+    the chosen index, ``active``, the (2, n) flags ``HAZARD_ONLY``, ``STAYS_IN_PLAY``, the (n,) costed Rule 17
+    stages, the (2, k, n) counted hazards and their times, the (2, k, n) violation and transition codes and the
     (8, k) terms and total.
     """
     kappa, kappa_against, kappa_tc, k_p, k_chi_starboard, k_chi_port, k_dp, k_dchi_starboard, k_dchi_port, \
         min_alteration_rad, switch_cost, recent_switch_cost, band, d_close_m, d_safe_m = weights
     n_cand, n = hazard.shape
     situation, stage, assessed, held_in_play = codes[SITUATION], codes[STAGE], flags[ASSESSED], flags[HELD_IN_PLAY]
-    out = np.zeros((3, n), dtype=np.bool_)
-    hazards = held_in_play.copy()
-    for i in range(n):
-        for k in range(n_cand):
-            hazards[i] = hazards[i] or hazard[k, i] > 0.0
-    if (assessed | hazards).any():
-        for i in range(n):
-            for k in range(n_cand):
-                hazards[i] = hazards[i] or tail_hazard[k, i] > 0.0
-    out[ANSWERED] = assessed | hazards
-    again = (hazards & ~assessed).any()
+    out = np.zeros((2, n), dtype=np.bool_)
     # once the planner acts, it weighs every target's whole passing, the tail included
     in_play = assessed | held_in_play
     cost_stage = codes[COST_STAGE].copy()
@@ -548,9 +569,9 @@ def _decide_kernel(hazard: Array, hazard_time_s: Array, tail_hazard: Array, tail
     if keeping.any() and (counted[1] & ~keeping).any():
         for i in range(n):
             cost_stage[i] = enc.STAND_ON_NONE if stage[i] == enc.STAND_ON_KEEP else stage[i]
-        rules = costs._rules(cpa_m, side_at_cpa, crosses_ahead, aspect_at_cpa_rad, situation,
-                             values[RELATIVE_BEARING], values[ASPECT], assessed, cost_stage, values[CONTACT],
-                             course_offsets_rad, maneuvering, band)
+        costs._rules(cpa_m, side_at_cpa, crosses_ahead, aspect_at_cpa_rad, situation, values[RELATIVE_BEARING],
+                     values[ASPECT], assessed, cost_stage, values[CONTACT], course_offsets_rad, maneuvering, band,
+                     np.ones(n, dtype=np.bool_), rules)
         judged, counted = _judge_hazards(hazard, hazard_time_s, tail_hazard, tail_time_s, in_play,
                                          cost_stage == enc.STAND_ON_KEEP, keep_index)
     out[HAZARD_ONLY] = ~assessed & counted[0]
@@ -573,7 +594,7 @@ def _decide_kernel(hazard: Array, hazard_time_s: Array, tail_hazard: Array, tail
                                 kappa_tc, k_p, k_chi_starboard, k_chi_port, k_dp, k_dchi_starboard, k_dchi_port,
                                 min_alteration_rad, switch_cost)
     out[STAYS_IN_PLAY] = assessed | out[HAZARD_ONLY]
-    return again, _choose(terms[7], course_offsets_rad, speed_factors), active, out, cost_stage, judged, rules, terms
+    return _choose(terms[7], course_offsets_rad, speed_factors), active, out, cost_stage, judged, rules, terms
 
 
 def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -> PlanResult:
@@ -596,24 +617,31 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     recent = _recent_change(observation, memory, params)
     last = (float(memory.course_offset_rad), float(memory.speed_factor))
 
-    answered, earlier = assessed, None
-    while True:
-        # the offset is held until the answered targets are passed along each candidate's prediction
-        pred = predict_own(own.north_m, own.east_m, own.course_rad, own.speed_mps, leg, own.route, own.model,
-                           offsets, factors, tg.north_m, tg.east_m, vn, ve, safe, params, answered, earlier)
-        if earlier is None:
-            tn, te = costs.frozen(*predict_targets(tg.north_m, tg.east_m, vn, ve, pred.time_s))
-        m = costs.measure(pred, tn, te, vn, ve, tg.course_rad, safe, contact, everyone, encounter, own.course_rad,
-                          offsets, params, assessed, cost_stage, maneuvering, own.route.speed_mps)
-        decision = _decide_kernel(m.hazard, m.hazard_time_s, m.tail_hazard, m.tail_hazard_time_s, m.cpa_m,
-                                  m.side_at_cpa, m.crosses_ahead, m.aspect_at_cpa_rad, m.violation, m.transition,
-                                  codes, values, flags, offsets, factors, maneuvering, keep, last, recent,
-                                  weights)
-        if earlier is not None or not decision[0]:
-            break
-        # hazard-only targets also hold the maneuver until they are passed: the rollout again, with them
-        answered, earlier = decision[3][ANSWERED], pred
-    _, chosen, active, out, costed_stage, judged, rules, terms = decision
+    # the offset is held until the answered targets are passed along each candidate's prediction
+    pred = predict_own(own.north_m, own.east_m, own.course_rad, own.speed_mps, leg, own.route, own.model, offsets,
+                       factors, tg.north_m, tg.east_m, vn, ve, safe, params, assessed)
+    tn, te = costs.frozen(*predict_targets(tg.north_m, tg.east_m, vn, ve, pred.time_s))
+    blocks = costs.measure_blocks(offsets.shape[0], tg.count)
+    inputs = (tn, te, vn, ve, tg.course_rad, safe, contact, everyone, encounter, own.course_rad, offsets, params,
+              assessed, cost_stage, maneuvering, own.route.speed_mps)
+    rest = everyone
+    if not assessed.all():
+        # hazard-only targets also hold the maneuver until they are passed: their columns first, then either the
+        # rollout again with them and every column, or the assessed targets' columns of this rollout
+        costs.measure(blocks, ~assessed, pred, *inputs)
+        again, answered = _answering(blocks[0], assessed, flags[HELD_IN_PLAY])
+        if again:
+            pred = predict_own(own.north_m, own.east_m, own.course_rad, own.speed_mps, leg, own.route, own.model,
+                               offsets, factors, tg.north_m, tg.east_m, vn, ve, safe, params, answered, pred)
+        else:
+            rest = assessed
+    if rest.any():
+        costs.measure(blocks, rest, pred, *inputs)
+    m = costs.measures(blocks)
+    decision = _decide_kernel(m.hazard, m.hazard_time_s, m.tail_hazard, m.tail_hazard_time_s, m.cpa_m, m.side_at_cpa,
+                              m.crosses_ahead, m.aspect_at_cpa_rad, m.violation, m.transition, codes, values, flags,
+                              offsets, factors, maneuvering, keep, last, recent, weights)
+    chosen, active, out, costed_stage, judged, rules, terms = decision
     costs.frozen(out, costed_stage, judged, rules, terms)
     memory_in = memory if active else NOMINAL_MEMORY
     ids, (situations, stages) = tg.ids, codes[:COST_STAGE].tolist()
