@@ -21,7 +21,6 @@ from colav_explain.planner.cpa import (
     ASPECT_RAD,
     CPA_M,
     HAZARD,
-    HAZARD_TIME_S,
     TAIL_HAZARD,
     TAIL_TIME_S,
     TCPA_S,
@@ -78,10 +77,8 @@ def two_full_passes(observation: Observation, memory: sbmpc.PlannerMemory, param
         pred = rollout(assessed | hazards, pred)
         measured = full_measures(pred, observation, values, codes, flags, offsets, maneuvering, params)
     got, side, ahead, rules = measured
-    decision = sbmpc._decide_kernel(got[HAZARD], got[HAZARD_TIME_S], got[TAIL_HAZARD], got[TAIL_TIME_S],
-                                    got[CPA_M], side, ahead, got[ASPECT_RAD], rules[0], rules[1], codes, values,
-                                    flags, offsets, factors, maneuvering, keep,
-                                    (float(memory.course_offset_rad), float(memory.speed_factor)),
+    decision = sbmpc._decide_kernel(got, side, ahead, rules, codes, values, flags, offsets, factors, maneuvering, keep,
+                                    float(memory.course_offset_rad), float(memory.speed_factor),
                                     sbmpc._recent_change(observation, memory, params), weights)
     return again, pred, measured, decision
 

@@ -35,8 +35,6 @@ from colav_explain.planner import encounter as enc
 from colav_explain.planner.cpa import (
     ASPECT_RAD,
     CPA_M,
-    HAZARD,
-    HAZARD_TIME_S,
     TAIL_HAZARD,
     TAIL_TIME_S,
     TCPA_S,
@@ -88,12 +86,6 @@ class Measures:
     """(k, i) time of that CPA (nan if none)."""
     aspect_at_cpa_rad: Array
     """(k, i) own ship's bearing from the target's course at the CPA (the side of its track; transitions)."""
-
-    def judged(self, hazard: Array, hazard_time_s: Array, violation: NDArray[np.int64],
-               transition: NDArray[np.int64]) -> Measures:
-        """The same CPAs and passing geometry with the hazards the costs count and the codes judged anew."""
-        return Measures(self.cpa_m, self.tcpa_s, self.side_at_cpa, self.crosses_ahead, violation, transition, hazard,
-                        hazard_time_s, self.tail_hazard, self.tail_hazard_time_s, self.aspect_at_cpa_rad)
 
 
 def frozen(*arrays: NDArray) -> tuple[NDArray, ...]:
@@ -237,13 +229,17 @@ def measure(blocks: MeasureBlocks, columns: NDArray[np.bool_], pred: OwnPredicti
         columns, *blocks)
 
 
-def measures(blocks: MeasureBlocks) -> Measures:
-    """The filled blocks of :func:`measure`, made read-only, as :class:`Measures` (row views)."""
-    values, side, ahead, codes = frozen(*blocks)
+def measures(blocks: MeasureBlocks, judged: Array, codes: NDArray[np.int64]) -> Measures:
+    """The filled blocks of :func:`measure`, made read-only, as :class:`Measures` (row views), judged.
+
+    ``judged`` (2, k, i) the hazards the costs count and their times, ``codes`` (2, k, i) the violation and transition
+    codes judged anew (the planner's decision: the tails, Rule 17(a)(i)).
+    """
+    values, side, ahead, _ = frozen(*blocks)
     return Measures(cpa_m=values[CPA_M], tcpa_s=values[TCPA_S], side_at_cpa=side, crosses_ahead=ahead,
-                    violation=codes[0], transition=codes[1], hazard=values[HAZARD],
-                    hazard_time_s=values[HAZARD_TIME_S], tail_hazard=values[TAIL_HAZARD],
-                    tail_hazard_time_s=values[TAIL_TIME_S], aspect_at_cpa_rad=values[ASPECT_RAD])
+                    violation=codes[0], transition=codes[1], hazard=judged[0], hazard_time_s=judged[1],
+                    tail_hazard=values[TAIL_HAZARD], tail_hazard_time_s=values[TAIL_TIME_S],
+                    aspect_at_cpa_rad=values[ASPECT_RAD])
 
 
 @njit(cache=True)

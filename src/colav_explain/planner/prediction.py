@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 from numba import njit
@@ -148,6 +149,20 @@ def _holding(north_m: float, east_m: float, vn_mps: float, ve_mps: float, legs: 
             if (pn + wn * tc) ** 2 + (pe + we * tc) ** 2 <= safe2_m2[i]:
                 return i
     return -1
+
+
+@lru_cache(maxsize=16)
+def _sampling(step_s: float, sample_s: float, n_samples: int) -> tuple[Array, Array, NDArray[np.int64], int]:
+    """The sample times (s), the Hermite basis and interval starts (:func:`_hermite_basis`) and the node count.
+
+    Read-only arrays, shared by every prediction on this grid (cached: a pure function of the three numbers).
+    """
+    n_nodes = node_count(step_s, sample_s, n_samples)
+    basis, first = _hermite_basis(step_s, sample_s, n_nodes, n_samples)
+    time_s: Array = np.asarray(np.arange(n_samples + 1) * sample_s, dtype=np.float64)
+    for a in (time_s, basis, first):
+        a.setflags(write=False)
+    return time_s, basis, first, n_nodes
 
 
 @njit(cache=True, error_model="numpy")
@@ -325,7 +340,7 @@ def predict_own(north_m: float, east_m: float, course_rad: float, speed_mps: flo
     result is the full rollout's, bit for bit (each candidate's rollout is independent of the others).
     """
     h = params.prediction_step_s
-    n_nodes = node_count(h, params.sample_step_s, params.n_samples)
+    time_s, basis, first, n_nodes = _sampling(float(h), float(params.sample_step_s), int(params.n_samples))
     answered = np.ones(len(targets_north_m), dtype=np.bool_) if answered is None else \
         np.ascontiguousarray(answered, dtype=np.bool_)
     def f64(a: Array) -> Array:
@@ -349,10 +364,8 @@ def predict_own(north_m: float, east_m: float, course_rad: float, speed_mps: flo
         merged_return = earlier.return_time_s.copy()
         merged_return[again] = return_time
         nodes, return_time = merged, merged_return
-    basis, first = _hermite_basis(float(h), float(params.sample_step_s), n_nodes, int(params.n_samples))
-    time_s: Array = np.asarray(np.arange(params.n_samples + 1) * params.sample_step_s, dtype=np.float64)
     answered = answered.copy()
-    for a in (time_s, nodes, basis, first, return_time, answered):
+    for a in (nodes, return_time, answered):
         a.setflags(write=False)
     return OwnPrediction(time_s, nodes, basis, first, float(h), return_time, answered)
 

@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 from colav_explain.planner import cost as costs
 from colav_explain.planner import encounter as enc
 from colav_explain.planner.cost import Measures
-from colav_explain.planner.cpa import HAZARD, TAIL_HAZARD
+from colav_explain.planner.cpa import ASPECT_RAD, CPA_M, HAZARD, HAZARD_TIME_S, TAIL_HAZARD, TAIL_TIME_S
 from colav_explain.planner.encounter import Encounter
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.prediction import OwnPrediction, predict_own, predict_targets
@@ -253,15 +253,15 @@ def _memory_rows(memory: PlannerMemory, ids: tuple[str, ...]) -> NDArray[np.int6
                              dtype=np.int64).reshape(4, len(ids)), np.int64)
 
 
-_PACKED: dict[int, tuple[SbmpcParams, tuple[float, ...], tuple[float, ...]]] = {}
+_PACKED: dict[int, tuple[SbmpcParams, Array, Array]] = {}
 """:func:`_packed`'s results by the identity of the parameters they were packed from (each entry keeps its parameters
 alive, so that their id is not reused while it is there; hashing the 36 fields cost more than the packing saves)."""
 
 
-def _packed(params: SbmpcParams) -> tuple[tuple[float, ...], tuple[float, ...]]:
-    """The parameters of :func:`_assess_kernel` and of :func:`_decide_kernel`, as float tuples.
+def _packed(params: SbmpcParams) -> tuple[Array, Array]:
+    """The parameters of :func:`_assess_kernel` and of :func:`_decide_kernel`, as read-only float arrays.
 
-    Cached: a pure function of the frozen parameters (numba takes a tuple of floats cheaply).
+    Cached: a pure function of the frozen parameters (numba takes an array faster than a tuple of floats).
     """
     entry = _PACKED.get(id(params))
     if entry is None or entry[0] is not params:
@@ -274,7 +274,7 @@ def _packed(params: SbmpcParams) -> tuple[tuple[float, ...], tuple[float, ...]]:
                   p.side_deadband_rad, p.d_close_m, p.d_safe_m)
         if len(_PACKED) >= 64:
             _PACKED.clear()
-        entry = _PACKED[id(params)] = (params, tuple(float(v) for v in assess), tuple(float(v) for v in decide))
+        entry = _PACKED[id(params)] = (params, readonly(assess), readonly(decide))
     return entry[1], entry[2]
 
 
@@ -291,7 +291,7 @@ def _entry_time_s(range_m: float, cpa_m: float, tcpa_s: float, speed_mps: float,
 @njit(cache=True)
 def _assess_kernel(own: tuple[float, float, float, float, float, float, float, float], leg: int, legs: Array,
                    north_m: Array, east_m: Array, course_rad: Array, speed_mps: Array, length_m: Array,
-                   memory: NDArray[np.int64], limits: tuple[float, ...],
+                   memory: NDArray[np.int64], limits: Array,
                    reach: bool) -> tuple[NDArray[np.int64], Array, NDArray[np.bool_], float, int, bool]:
     """Classify every target, measure its distances and apply the planner memory: the rows of the three blocks.
 
@@ -397,7 +397,7 @@ def _assess_kernel(own: tuple[float, float, float, float, float, float, float, f
     return codes, values, flags, course_ref_rad, leg, may_act
 
 
-def _assess(observation: Observation, rows: NDArray[np.int64], limits: tuple[float, ...],
+def _assess(observation: Observation, rows: NDArray[np.int64], limits: Array,
             reach: bool = False) -> tuple[NDArray[np.int64], Array, NDArray[np.bool_], float, int, bool]:
     """:func:`_assess_kernel` for this observation and memory rows (one compiled call); the blocks made read-only.
 
@@ -527,12 +527,11 @@ def _answering(measured: Array, assessed: NDArray[np.bool_],
 
 
 @njit(cache=True)
-def _decide_kernel(hazard: Array, hazard_time_s: Array, tail_hazard: Array, tail_time_s: Array, cpa_m: Array,
-                   side_at_cpa: NDArray[np.int64], crosses_ahead: NDArray[np.bool_], aspect_at_cpa_rad: Array,
-                   violation: NDArray[np.int64], transition: NDArray[np.int64], codes: NDArray[np.int64],
-                   values: Array, flags: NDArray[np.bool_], course_offsets_rad: Array,
-                   speed_factors: Array, maneuvering: NDArray[np.bool_], keep_index: int,
-                   last: tuple[float, float], recent: bool, weights: tuple[float, ...]
+def _decide_kernel(measured: Array, side_at_cpa: NDArray[np.int64], crosses_ahead: NDArray[np.bool_],
+                   measured_codes: NDArray[np.int64], codes: NDArray[np.int64], values: Array,
+                   flags: NDArray[np.bool_], course_offsets_rad: Array, speed_factors: Array,
+                   maneuvering: NDArray[np.bool_], keep_index: int, last_offset_rad: float, last_factor: float,
+                   recent: bool, weights: Array
                    ) -> tuple[int, bool, NDArray[np.bool_], NDArray[np.int64], Array, NDArray[np.int64], Array]:
     """From the measures (``cost.measure``) to the choice, in one call (items 14–21 of docs/planner.md).
 
@@ -544,19 +543,23 @@ def _decide_kernel(hazard: Array, hazard_time_s: Array, tail_hazard: Array, tail
     2. Port turns towards hazard-only targets on a collision course (straight-line CPA inside the Rule 7 ring
        d_close,i that only the time window keeps from assessment; Rule 14(a), 17(c); ``cost._port_turns_against``),
        and no "switching sides" with an overtaker outside d_close,i (``cost._without_side_switches_far_astern``).
-    3. Active when a target is assessed or hazard-only or the last change is recent (``last`` are the memory's
-       offsets, ``recent`` that test); while a maneuver is in force, leaving it pays the switching cost, not at the
-       plan where a speed reduction is released (Rule 8(e): a target in play first passed and clear, the next action
-       chosen afresh). The seven terms (``cost._terms_kernel``) and the cheapest candidate (:func:`_choose`).
+    3. Active when a target is assessed or hazard-only or the last change is recent; while a maneuver is in force,
+       leaving it pays the switching cost, not at the plan where a speed reduction is released (Rule 8(e): a target
+       in play first passed and clear, the next action chosen afresh). The seven terms (``cost._terms_kernel``) and
+       the cheapest candidate (:func:`_choose`).
 
-    ``codes``, ``values``, ``flags`` are :func:`_assess_kernel`'s blocks, ``weights`` :func:`_packed`'s. Returns
+    ``measured``, ``side_at_cpa``, ``crosses_ahead``, ``measured_codes`` are ``cost.measure``'s blocks; ``codes``,
+    ``values``, ``flags`` :func:`_assess_kernel`'s, ``weights`` :func:`_packed`'s; ``last_offset_rad``,
+    ``last_factor`` the memory's offsets and ``recent`` whether they changed within ``hold_s``. Returns
     the chosen index, ``active``, the (2, n) flags ``HAZARD_ONLY``, ``STAYS_IN_PLAY``, the (n,) costed Rule 17
     stages, the (2, k, n) counted hazards and their times, the (2, k, n) violation and transition codes and the
     (8, k) terms and total.
     """
     kappa, kappa_against, kappa_tc, k_p, k_chi_starboard, k_chi_port, k_dp, k_dchi_starboard, k_dchi_port, \
         min_alteration_rad, switch_cost, recent_switch_cost, band, d_close_m, d_safe_m = weights
-    n_cand, n = hazard.shape
+    hazard, hazard_time_s, tail_hazard, tail_time_s = (measured[HAZARD], measured[HAZARD_TIME_S],
+                                                       measured[TAIL_HAZARD], measured[TAIL_TIME_S])
+    n = hazard.shape[1]
     situation, stage, assessed, held_in_play = codes[SITUATION], codes[STAGE], flags[ASSESSED], flags[HELD_IN_PLAY]
     out = np.zeros((2, n), dtype=np.bool_)
     # once the planner acts, it weighs every target's whole passing, the tail included
@@ -564,14 +567,13 @@ def _decide_kernel(hazard: Array, hazard_time_s: Array, tail_hazard: Array, tail
     cost_stage = codes[COST_STAGE].copy()
     keeping = cost_stage == enc.STAND_ON_KEEP  # none when the own ship acts anyway
     judged, counted = _judge_hazards(hazard, hazard_time_s, tail_hazard, tail_time_s, in_play, keeping, keep_index)
-    rules = np.empty((2, n_cand, n), dtype=np.int64)
-    rules[0], rules[1] = violation, transition
+    rules = measured_codes.copy()
     if keeping.any() and (counted[1] & ~keeping).any():
         for i in range(n):
             cost_stage[i] = enc.STAND_ON_NONE if stage[i] == enc.STAND_ON_KEEP else stage[i]
-        costs._rules(cpa_m, side_at_cpa, crosses_ahead, aspect_at_cpa_rad, situation, values[RELATIVE_BEARING],
-                     values[ASPECT], assessed, cost_stage, values[CONTACT], course_offsets_rad, maneuvering, band,
-                     np.ones(n, dtype=np.bool_), rules)
+        costs._rules(measured[CPA_M], side_at_cpa, crosses_ahead, measured[ASPECT_RAD], situation,
+                     values[RELATIVE_BEARING], values[ASPECT], assessed, cost_stage, values[CONTACT],
+                     course_offsets_rad, maneuvering, band, np.ones(n, dtype=np.bool_), rules)
         judged, counted = _judge_hazards(hazard, hazard_time_s, tail_hazard, tail_time_s, in_play,
                                          cost_stage == enc.STAND_ON_KEEP, keep_index)
     out[HAZARD_ONLY] = ~assessed & counted[0]
@@ -585,7 +587,8 @@ def _decide_kernel(hazard: Array, hazard_time_s: Array, tail_hazard: Array, tail
         costs._port_turns_against(rules[0], on_course, situation, values[RELATIVE_BEARING], course_offsets_rad)
     costs._without_side_switches_far_astern(rules[1], far, situation)
     active = assessed.any() or any_hazard_only or recent
-    last_offset_rad, last_factor = last if active else (0.0, 1.0)
+    if not active:
+        last_offset_rad, last_factor = 0.0, 1.0
     in_force = active and (last_offset_rad != 0.0 or last_factor != 1.0 or recent)
     released = last_factor < 1.0 and flags[RELEASING].any()
     switch = recent_switch_cost if recent else (0.0 if released else switch_cost)
@@ -615,7 +618,6 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
                           values[CPA], values[TCPA])
     assessed, cost_stage, everyone = flags[ASSESSED], codes[COST_STAGE], _all(tg.count)
     recent = _recent_change(observation, memory, params)
-    last = (float(memory.course_offset_rad), float(memory.speed_factor))
 
     # the offset is held until the answered targets are passed along each candidate's prediction
     pred = predict_own(own.north_m, own.east_m, own.course_rad, own.speed_mps, leg, own.route, own.model, offsets,
@@ -637,11 +639,9 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
             rest = assessed
     if rest.any():
         costs.measure(blocks, rest, pred, *inputs)
-    m = costs.measures(blocks)
-    decision = _decide_kernel(m.hazard, m.hazard_time_s, m.tail_hazard, m.tail_hazard_time_s, m.cpa_m, m.side_at_cpa,
-                              m.crosses_ahead, m.aspect_at_cpa_rad, m.violation, m.transition, codes, values, flags,
-                              offsets, factors, maneuvering, keep, last, recent, weights)
-    chosen, active, out, costed_stage, judged, rules, terms = decision
+    chosen, active, out, costed_stage, judged, rules, terms = _decide_kernel(
+        *blocks, codes, values, flags, offsets, factors, maneuvering, keep, float(memory.course_offset_rad),
+        float(memory.speed_factor), recent, weights)
     costs.frozen(out, costed_stage, judged, rules, terms)
     memory_in = memory if active else NOMINAL_MEMORY
     ids, (situations, stages) = tg.ids, codes[:COST_STAGE].tolist()
@@ -662,5 +662,5 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
         speed_ref_mps=own.route.speed_mps, course_offsets_rad=offsets, speed_factors=factors,
         costs={name: terms[k] for k, name in enumerate(costs.COST_NAMES)}, total_cost=terms[7], chosen_index=chosen,
         nominal_index=nominal, encounter=encounter, safe_distance_m=safe,
-        measures=m.judged(judged[0], judged[1], rules[0], rules[1]), prediction=pred, targets_north_m=tn,
+        measures=costs.measures(blocks, judged, rules), prediction=pred, targets_north_m=tn,
         targets_east_m=te, memory_in=memory_in, memory_out=memory_out)
