@@ -626,8 +626,9 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     blocks = costs.measure_blocks(offsets.shape[0], tg.count)
     inputs = (tn, te, vn, ve, tg.course_rad, safe, contact, everyone, encounter, own.course_rad, offsets, params,
               assessed, cost_stage, maneuvering, own.route.speed_mps)
-    rest = everyone
-    if not assessed.all():
+    n_assessed = int(np.count_nonzero(assessed))  # cheaper than a numpy reduction
+    rest = everyone if tg.count else None
+    if n_assessed < tg.count:
         # hazard-only targets also hold the maneuver until they are passed: their columns first, then either the
         # rollout again with them and every column, or the assessed targets' columns of this rollout
         costs.measure(blocks, ~assessed, pred, *inputs)
@@ -636,8 +637,8 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
             pred = predict_own(own.north_m, own.east_m, own.course_rad, own.speed_mps, leg, own.route, own.model,
                                offsets, factors, tg.north_m, tg.east_m, vn, ve, safe, params, answered, pred)
         else:
-            rest = assessed
-    if rest.any():
+            rest = assessed if n_assessed else None
+    if rest is not None:
         costs.measure(blocks, rest, pred, *inputs)
     chosen, active, out, costed_stage, judged, rules, terms = _decide_kernel(
         *blocks, codes, values, flags, offsets, factors, maneuvering, keep, float(memory.course_offset_rad),
