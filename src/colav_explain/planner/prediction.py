@@ -63,6 +63,12 @@ class OwnPrediction:
     """When each candidate's offset is released and the track returns to the route (inf: never)."""
     answered: NDArray[np.bool_]
     """(n_targets,) the targets whose passing released the offsets (the others were not waited for)."""
+    release_state: Array
+    """(4, n_candidates) course χ (rad), cos χ, sin χ and speed (m/s) at the node of each candidate's release (NaN:
+    never released); with that node's position and ``release_leg`` the rollout's whole state there, from which a
+    rollout for more answered targets restarts (:func:`predict_own`)."""
+    release_leg: NDArray[np.int64]
+    """(n_candidates,) the active route leg at the node of each candidate's release (−1: never released)."""
     _samples: Array | None = field(default=None, init=False, repr=False, compare=False)
 
     def samples(self) -> Array:
@@ -97,11 +103,12 @@ class OwnPrediction:
     def __getstate__(self) -> tuple[object, ...]:
         """The fields without the cached samples (a pickle holds the nodes only)."""
         return (self.time_s, self.nodes, self.basis, self.first_sample, self.step_s, self.return_time_s,
-                self.answered)
+                self.answered, self.release_state, self.release_leg)
 
     def __setstate__(self, state: tuple[object, ...]) -> None:
         """Restore the fields of :meth:`__getstate__`; the samples are made again on first use."""
-        names = ("time_s", "nodes", "basis", "first_sample", "step_s", "return_time_s", "answered")
+        names = ("time_s", "nodes", "basis", "first_sample", "step_s", "return_time_s", "answered", "release_state",
+                 "release_leg")
         for name, value in zip(names, state, strict=True):
             object.__setattr__(self, name, value)
         object.__setattr__(self, "_samples", None)
@@ -208,14 +215,14 @@ def hermite_samples(nodes: Array, basis: Array, first: NDArray[np.int64]) -> Arr
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _advance(north: Array, east: Array, course: Array, cos_course: Array, sin_course: Array, speed: Array,
+def _advance(n: int, north: Array, east: Array, course: Array, cos_course: Array, sin_course: Array, speed: Array,
              course_cmd: Array, speed_cmd: Array, constants: tuple[float, float, float, float, float], step_s: float,
              large_turns: bool) -> None:
-    """One RK4 step of every candidate, in place (:func:`rk4_turning`).
+    """One RK4 step of the first ``n`` lanes, in place (:func:`rk4_turning`).
 
     Without ``large_turns`` the step has no call and no branch, and LLVM vectorises this loop.
     """
-    for k in range(north.shape[0]):
+    for k in range(n):
         north[k], east[k], course[k], cos_course[k], sin_course[k], speed[k] = rk4_turning(
             north[k], east[k], course[k], cos_course[k], sin_course[k], speed[k], course_cmd[k], speed_cmd[k],
             constants, step_s, large_turns)
@@ -230,83 +237,163 @@ def _store_node(nodes: Array, c: int, k: int, north_m: float, east_m: float, spe
 
 
 @njit(cache=True, error_model="numpy")
-def _nodes(north_m: float, east_m: float, course_rad: float, speed_mps: float, leg: int, legs: Array,
-           lookahead_m: float, acceptance_radius_m: float, speed_ref_mps: float,
-           constants: tuple[float, float, float, float, float], course_offsets_rad: Array, speed_factors: Array,
-           targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
-           safe_distance_m: Array, answered: NDArray[np.bool_], step_s: float, n_nodes: int) -> tuple[Array, Array]:
-    """The integration nodes (4, n_nodes + 1, n_candidates): north, east, v_north, v_east; and the return times.
+def _roll(nodes: Array, return_time: Array, release: Array, release_leg: NDArray[np.int64], lane: NDArray[np.int64],
+          begin: NDArray[np.int64], start: Array, start_leg: NDArray[np.int64], legs: Array, lookahead_m: float,
+          acceptance_radius_m: float, speed_ref_mps: float, constants: tuple[float, float, float, float, float],
+          course_offsets_rad: Array, speed_factors: Array, targets_north_m: Array, targets_east_m: Array,
+          targets_vn_mps: Array, targets_ve_mps: Array, safe_distance_m: Array, answered: NDArray[np.bool_],
+          step_s: float) -> None:
+    """Roll out candidates ``lane`` from node ``begin`` on (ascending) into their columns of the outputs, in place.
 
-    Only the ``answered`` targets hold the offsets. The candidates advance in lock-step; at each node, in passes
-    over them: the node; the leg switching and cross-track error; the release test of the candidates still held
-    (the targets' positions at the node computed once); the LOS course command (one C library ``atan`` each); then
-    one RK4 step of all of them (:func:`_advance`, vectorised when no turn can exceed ``SMALL_TURN_RAD``).
+    Rollout i is candidate lane[i]; from node begin[i] on, from the state ``start[:, i]`` (north, east (m), χ (rad),
+    cos χ, sin χ, U (m/s)) on leg start_leg[i], it writes that candidate's nodes (``nodes``, (4, n_nodes + 1,
+    n_candidates)), its return time (``return_time``) and, at its release, its state there (``release``: χ, cos χ,
+    sin χ, U; ``release_leg``: the active leg), with the offsets ``course_offsets_rad[i]``, ``speed_factors[i]``;
+    only the ``answered`` targets hold them. The rollouts advance in lock-step; at each node, in passes over those
+    begun: the node; the leg switching and cross-track error; the release test of those still held (the targets'
+    positions at the node computed once); the LOS course command (one C library ``atan`` each); then one RK4 step
+    of all of them (:func:`_advance`, vectorised when no turn can exceed ``SMALL_TURN_RAD``). Each rollout depends
+    on its own start only, not on the others.
     """
-    n_cand = course_offsets_rad.shape[0]
-    # the RK4 pass runs over whole vectors of lanes (the lanes past n_cand repeat the start and are dropped)
-    n_lanes = -(-n_cand // _LANES) * _LANES
+    n_run, n_nodes = lane.shape[0], nodes.shape[1] - 1
+    if n_run == 0:
+        return
+    # the RK4 pass runs over whole vectors of lanes (the lanes past those begun are advanced too, their results
+    # dropped: a rollout's lane is loaded from its start when it begins)
+    n_lanes = -(-n_run // _LANES) * _LANES
     answered_at = np.flatnonzero(answered)
     n_answered = answered_at.shape[0]
     # the answered targets: their velocities, d_safe,i², and their positions at the node in progress
     tvn, tve = targets_vn_mps[answered_at], targets_ve_mps[answered_at]
     safe2 = safe_distance_m[answered_at] * safe_distance_m[answered_at]
     tn, te = np.empty(n_answered), np.empty(n_answered)
-    north, east, course = np.full(n_lanes, north_m), np.full(n_lanes, east_m), np.full(n_lanes, course_rad)
-    cos_course, sin_course = np.full(n_lanes, np.cos(course_rad)), np.full(n_lanes, np.sin(course_rad))
-    speed, active_leg = np.full(n_lanes, speed_mps), np.full(n_cand, leg)
-    cross, course_ref, offset = np.empty(n_cand), np.empty(n_cand), course_offsets_rad.copy()
-    course_cmd, speed_cmd = np.full(n_lanes, course_rad), np.full(n_lanes, speed_mps)
-    # the candidates still held, in order (a shrinking list), and the target that held each at the last node
-    held, holding = np.empty(n_cand, dtype=np.int64), np.zeros(n_cand, dtype=np.int64)
-    n_held = 0
-    for k in range(n_cand):
-        speed_cmd[k] = speed_ref_mps * speed_factors[k]
-        if n_answered > 0 and (offset[k] != 0.0 or speed_factors[k] != 1.0):
-            held[n_held] = k
-            n_held += 1
+    north, east, course, cos_course, sin_course, speed = (np.empty(n_lanes), np.empty(n_lanes), np.empty(n_lanes),
+                                                          np.empty(n_lanes), np.empty(n_lanes), np.empty(n_lanes))
+    course_cmd, speed_cmd = np.empty(n_lanes), np.empty(n_lanes)
+    for i in range(n_lanes):  # every lane from a start (those past n_run repeat the last)
+        j = min(i, n_run - 1)
+        north[i], east[i], course[i], cos_course[i], sin_course[i], speed[i] = \
+            start[0, j], start[1, j], start[2, j], start[3, j], start[4, j], start[5, j]
+        course_cmd[i], speed_cmd[i] = course[i], speed[i]
+    active_leg, cross, course_ref = np.empty(n_run, dtype=np.int64), np.empty(n_run), np.empty(n_run)
+    offset = np.empty(n_run)
+    # the rollouts still held, in order (a shrinking list), and the target that held each at the last node
+    held, holding = np.empty(n_run, dtype=np.int64), np.zeros(n_run, dtype=np.int64)
+    n_held, n_begun = 0, 0
     small = small_turns(constants, step_s)
     one_leg = legs.shape[0] == 1
-    nodes = np.empty((4, n_nodes + 1, n_cand))
-    return_time = np.full(n_cand, np.inf)
-    for c in range(n_nodes):
-        node_vn, node_ve = nodes[2, c], nodes[3, c]
+    for c in range(begin[0], n_nodes):
+        while n_begun < n_run and begin[n_begun] <= c:
+            i = n_begun
+            north[i], east[i], course[i], cos_course[i], sin_course[i], speed[i] = \
+                start[0, i], start[1, i], start[2, i], start[3, i], start[4, i], start[5, i]
+            active_leg[i], offset[i], speed_cmd[i] = start_leg[i], course_offsets_rad[i], \
+                speed_ref_mps * speed_factors[i]
+            if n_answered > 0 and (offset[i] != 0.0 or speed_factors[i] != 1.0):
+                held[n_held] = i
+                n_held += 1
+            n_begun += 1
         t = c * step_s
         if not one_leg:
-            for k in range(n_cand):  # the switch is rare: the loop only tests, and stores only on a switch
-                if leg_done_kernel(legs, acceptance_radius_m, north[k], east[k], active_leg[k]):
-                    active_leg[k] = active_leg_kernel(legs, acceptance_radius_m, north[k], east[k], active_leg[k] + 1)
-        for k in range(n_cand):  # a loop of C library calls (atan), which also stores the node
-            _store_node(nodes, c, k, north[k], east[k], speed[k], cos_course[k], sin_course[k])
-            cross[k] = leg_kernel(legs, active_leg[k], north[k], east[k])[1]
-            course_ref[k] = los_course_kernel(legs, lookahead_m, active_leg[k], cross[k])
+            for i in range(n_begun):  # the switch is rare: the loop only tests, and stores only on a switch
+                if leg_done_kernel(legs, acceptance_radius_m, north[i], east[i], active_leg[i]):
+                    active_leg[i] = active_leg_kernel(legs, acceptance_radius_m, north[i], east[i], active_leg[i] + 1)
+        for i in range(n_begun):  # a loop of C library calls (atan), which also stores the node
+            _store_node(nodes, c, lane[i], north[i], east[i], speed[i], cos_course[i], sin_course[i])
+            cross[i] = leg_kernel(legs, active_leg[i], north[i], east[i])[1]
+            course_ref[i] = los_course_kernel(legs, lookahead_m, active_leg[i], cross[i])
         if n_held > 0:
-            for i in range(n_answered):
-                tn[i] = targets_north_m[answered_at[i]] + tvn[i] * t
-                te[i] = targets_east_m[answered_at[i]] + tve[i] * t
+            node_vn, node_ve = nodes[2, c], nodes[3, c]
+            for j in range(n_answered):
+                tn[j] = targets_north_m[answered_at[j]] + tvn[j] * t
+                te[j] = targets_east_m[answered_at[j]] + tve[j] * t
             still = 0
             for j in range(n_held):
-                k = held[j]
-                holding[k] = _holding(north[k], east[k], node_vn[k], node_ve[k], legs, lookahead_m, active_leg[k],
-                                      cross[k], speed_ref_mps, tn, te, tvn, tve, safe2, holding[k])
-                if holding[k] < 0:
-                    return_time[k], offset[k], speed_cmd[k] = t, 0.0, speed_ref_mps * 1.0
+                i = held[j]
+                k = lane[i]
+                holding[i] = _holding(north[i], east[i], node_vn[k], node_ve[k], legs, lookahead_m, active_leg[i],
+                                      cross[i], speed_ref_mps, tn, te, tvn, tve, safe2, holding[i])
+                if holding[i] < 0:
+                    return_time[k], offset[i], speed_cmd[i] = t, 0.0, speed_ref_mps * 1.0
+                    release[0, k], release[1, k], release[2, k], release[3, k] = \
+                        course[i], cos_course[i], sin_course[i], speed[i]
+                    release_leg[k] = active_leg[i]
                 else:
-                    held[still] = k
+                    held[still] = i
                     still += 1
             n_held = still
         wrapping = 0
-        for k in range(n_cand):
-            course_cmd[k] = course_ref[k] + offset[k]
-            wrapping += not wrap_free(course[k], course_cmd[k])
+        for i in range(n_begun):
+            course_cmd[i] = course_ref[i] + offset[i]
+            wrapping += not wrap_free(course[i], course_cmd[i])
+        n_step = min(-(-n_begun // _LANES) * _LANES, n_lanes)
         if small and wrapping == 0:
-            _advance(north, east, course, cos_course, sin_course, speed, course_cmd, speed_cmd, constants, step_s,
-                     False)
+            _advance(n_step, north, east, course, cos_course, sin_course, speed, course_cmd, speed_cmd, constants,
+                     step_s, False)
         else:
-            _advance(north, east, course, cos_course, sin_course, speed, course_cmd, speed_cmd, constants, step_s,
-                     True)
-    for k in range(n_cand):
-        _store_node(nodes, n_nodes, k, north[k], east[k], speed[k], cos_course[k], sin_course[k])
-    return nodes, return_time
+            _advance(n_step, north, east, course, cos_course, sin_course, speed, course_cmd, speed_cmd, constants,
+                     step_s, True)
+    for i in range(n_run):
+        _store_node(nodes, n_nodes, lane[i], north[i], east[i], speed[i], cos_course[i], sin_course[i])
+
+
+@njit(cache=True, error_model="numpy")
+def _nodes(north_m: float, east_m: float, course_rad: float, speed_mps: float, leg: int, n_nodes: int, legs: Array,
+           lookahead_m: float, acceptance_radius_m: float, speed_ref_mps: float,
+           constants: tuple[float, float, float, float, float], course_offsets_rad: Array, speed_factors: Array,
+           targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
+           safe_distance_m: Array, answered: NDArray[np.bool_],
+           step_s: float) -> tuple[Array, Array, Array, NDArray[np.int64]]:
+    """Every candidate's rollout from the ship's state (:func:`_roll`): the nodes, return times and release states.
+
+    The nodes are (4, n_nodes + 1, n_candidates): north, east, v_north, v_east; the return times inf, the release
+    states (4, n_candidates) NaN and the legs −1 for a candidate never released.
+    """
+    n_cand = course_offsets_rad.shape[0]
+    start = np.empty((6, n_cand))
+    start[0], start[1], start[2], start[3], start[4], start[5] = \
+        north_m, east_m, course_rad, np.cos(course_rad), np.sin(course_rad), speed_mps
+    nodes, return_time = np.empty((4, n_nodes + 1, n_cand)), np.full(n_cand, np.inf)
+    release, release_leg = np.full((4, n_cand), np.nan), np.full(n_cand, -1, dtype=np.int64)
+    _roll(nodes, return_time, release, release_leg, np.arange(n_cand), np.zeros(n_cand, dtype=np.int64), start,
+          np.full(n_cand, leg, dtype=np.int64), legs, lookahead_m, acceptance_radius_m, speed_ref_mps, constants,
+          course_offsets_rad, speed_factors, targets_north_m, targets_east_m, targets_vn_mps, targets_ve_mps,
+          safe_distance_m, answered, step_s)
+    return nodes, return_time, release, release_leg
+
+
+@njit(cache=True, error_model="numpy")
+def _nodes_again(earlier_nodes: Array, earlier_return_time: Array, earlier_release: Array,
+                 earlier_release_leg: NDArray[np.int64], legs: Array, lookahead_m: float, acceptance_radius_m: float,
+                 speed_ref_mps: float, constants: tuple[float, float, float, float, float], course_offsets_rad: Array,
+                 speed_factors: Array, targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array,
+                 targets_ve_mps: Array, safe_distance_m: Array, answered: NDArray[np.bool_],
+                 step_s: float) -> tuple[Array, Array, Array, NDArray[np.int64]]:
+    """:func:`_nodes` for more answered targets from an earlier rollout (its nodes, return times, release states).
+
+    A candidate the earlier rollout released at node c is rolled out again from its state there, held (it was held
+    up to that node and its nodes up to it are the earlier ones, see :func:`predict_own`); the others are copied.
+    """
+    nodes, return_time = earlier_nodes.copy(), earlier_return_time.copy()
+    release, release_leg = earlier_release.copy(), earlier_release_leg.copy()
+    released = np.flatnonzero(np.isfinite(return_time))
+    at = np.rint(return_time[released] / step_s).astype(np.int64)  # the node c of a return time c·h
+    order = np.argsort(at, kind="mergesort")
+    lane, begin = released[order], at[order]
+    n_run = lane.shape[0]
+    start, start_leg = np.empty((6, n_run)), np.empty(n_run, dtype=np.int64)
+    offsets, factors = np.empty(n_run), np.empty(n_run)
+    for i in range(n_run):
+        k, c = lane[i], begin[i]
+        start[0, i], start[1, i] = nodes[0, c, k], nodes[1, c, k]
+        start[2, i], start[3, i], start[4, i], start[5, i] = release[0, k], release[1, k], release[2, k], release[3, k]
+        start_leg[i], offsets[i], factors[i] = release_leg[k], course_offsets_rad[k], speed_factors[k]
+        return_time[k], release_leg[k] = np.inf, -1
+        release[0, k], release[1, k], release[2, k], release[3, k] = np.nan, np.nan, np.nan, np.nan
+    _roll(nodes, return_time, release, release_leg, lane, begin, start, start_leg, legs, lookahead_m,
+          acceptance_radius_m, speed_ref_mps, constants, offsets, factors, targets_north_m, targets_east_m,
+          targets_vn_mps, targets_ve_mps, safe_distance_m, answered, step_s)
+    return nodes, return_time, release, release_leg
 
 
 def predict_own(north_m: float, east_m: float, course_rad: float, speed_mps: float, leg: int,
@@ -318,11 +405,13 @@ def predict_own(north_m: float, east_m: float, course_rad: float, speed_mps: flo
 
     The ``answered`` targets (default: all that are given) hold the offsets until they are passed.
 
-    ``earlier`` is a prediction of the same candidates from the same state: when its answered targets are a
-    non-empty subset of these, only the candidates it released are rolled out again (when they are at most half of
-    them; else all are). Holding the offsets for
-    more targets can only release them later, so a candidate it never released is held all the same; the
-    result is the full rollout's, bit for bit (each candidate's rollout is independent of the others).
+    ``earlier`` is a prediction of the same candidates from the same state and targets: when its answered targets
+    are a non-empty subset of these, each candidate it released is rolled out again only from the node of its
+    release, from the state it had there (:attr:`OwnPrediction.release_state`), and the others are copied. Holding
+    the offsets for more targets can only release a candidate later (a target that holds it for the earlier set
+    holds it here too), so up to that node the candidate was held in both rollouts and its nodes are the earlier
+    ones; a candidate it never released is held throughout all the same. The result is the full rollout's, bit for
+    bit (each candidate's rollout is independent of the others).
     """
     h = params.prediction_step_s
     n_nodes = node_count(h, params.sample_step_s, params.n_samples)
@@ -331,30 +420,21 @@ def predict_own(north_m: float, east_m: float, course_rad: float, speed_mps: flo
     def f64(a: Array) -> Array:
         return np.ascontiguousarray(a, dtype=np.float64)
 
-    offsets, factors = f64(course_offsets_rad), f64(speed_factors)
-    again = None
+    shared = (*route.kernel_args(), float(route.speed_mps), model_constants(model), f64(course_offsets_rad),
+              f64(speed_factors), f64(targets_north_m), f64(targets_east_m), f64(targets_vn_mps), f64(targets_ve_mps),
+              f64(safe_distance_m), answered, float(h))
     if earlier is not None and earlier.answered.any() and not (earlier.answered & ~answered).any():
-        again = np.flatnonzero(np.isfinite(earlier.return_time_s))
-        if 2 * again.size > offsets.shape[0]:  # copying the others back in costs more than rolling them out
-            again = None
-        else:
-            offsets, factors = offsets[again], factors[again]
-    nodes, return_time = _nodes(
-        float(north_m), float(east_m), float(course_rad), float(speed_mps), int(leg), *route.kernel_args(),
-        float(route.speed_mps), model_constants(model), offsets, factors, f64(targets_north_m), f64(targets_east_m),
-        f64(targets_vn_mps), f64(targets_ve_mps), f64(safe_distance_m), answered, float(h), n_nodes)
-    if earlier is not None and again is not None:
-        merged = earlier.nodes.copy()
-        merged[:, :, again] = nodes
-        merged_return = earlier.return_time_s.copy()
-        merged_return[again] = return_time
-        nodes, return_time = merged, merged_return
+        nodes, return_time, release, release_leg = _nodes_again(
+            earlier.nodes, earlier.return_time_s, earlier.release_state, earlier.release_leg, *shared)
+    else:
+        nodes, return_time, release, release_leg = _nodes(
+            float(north_m), float(east_m), float(course_rad), float(speed_mps), int(leg), n_nodes, *shared)
     basis, first = _hermite_basis(float(h), float(params.sample_step_s), n_nodes, int(params.n_samples))
     time_s: Array = np.asarray(np.arange(params.n_samples + 1) * params.sample_step_s, dtype=np.float64)
     answered = answered.copy()
-    for a in (time_s, nodes, basis, first, return_time, answered):
+    for a in (time_s, nodes, basis, first, return_time, answered, release, release_leg):
         a.setflags(write=False)
-    return OwnPrediction(time_s, nodes, basis, first, float(h), return_time, answered)
+    return OwnPrediction(time_s, nodes, basis, first, float(h), return_time, answered, release, release_leg)
 
 
 @njit(cache=True)
