@@ -64,11 +64,9 @@ class OwnPrediction:
     answered: NDArray[np.bool_]
     """(n_targets,) the targets whose passing released the offsets (the others were not waited for)."""
     release_state: Array
-    """(4, n_candidates) course χ (rad), cos χ, sin χ and speed (m/s) at the node of each candidate's release (NaN:
-    never released); with that node's position and ``release_leg`` the rollout's whole state there, from which a
-    rollout for more answered targets restarts (:func:`predict_own`)."""
-    release_leg: NDArray[np.int64]
-    """(n_candidates,) the active route leg at the node of each candidate's release (−1: never released)."""
+    """(5, n_candidates) course χ (rad), cos χ, sin χ, speed (m/s) and the active route leg (an integer, exact as a
+    float) at the node of each candidate's release (NaN and −1: never released); with that node's position the
+    rollout's whole state there, from which a rollout for more answered targets restarts (:func:`predict_own`)."""
     _samples: Array | None = field(default=None, init=False, repr=False, compare=False)
 
     def samples(self) -> Array:
@@ -103,12 +101,11 @@ class OwnPrediction:
     def __getstate__(self) -> tuple[object, ...]:
         """The fields without the cached samples (a pickle holds the nodes only)."""
         return (self.time_s, self.nodes, self.basis, self.first_sample, self.step_s, self.return_time_s,
-                self.answered, self.release_state, self.release_leg)
+                self.answered, self.release_state)
 
     def __setstate__(self, state: tuple[object, ...]) -> None:
         """Restore the fields of :meth:`__getstate__`; the samples are made again on first use."""
-        names = ("time_s", "nodes", "basis", "first_sample", "step_s", "return_time_s", "answered", "release_state",
-                 "release_leg")
+        names = ("time_s", "nodes", "basis", "first_sample", "step_s", "return_time_s", "answered", "release_state")
         for name, value in zip(names, state, strict=True):
             object.__setattr__(self, name, value)
         object.__setattr__(self, "_samples", None)
@@ -236,9 +233,9 @@ def _store_node(nodes: Array, c: int, k: int, north_m: float, east_m: float, spe
     nodes[2, c, k], nodes[3, c, k] = speed_mps * cos_course, speed_mps * sin_course
 
 
-@njit(cache=True, error_model="numpy")
-def _roll(nodes: Array, return_time: Array, release: Array, release_leg: NDArray[np.int64], lane: NDArray[np.int64],
-          begin: NDArray[np.int64], start: Array, start_leg: NDArray[np.int64], legs: Array, lookahead_m: float,
+@njit(cache=True, inline="always", error_model="numpy")
+def _roll(nodes: Array, release: Array, lane: NDArray[np.int64], begin: NDArray[np.int64], start: Array, legs: Array,
+          lookahead_m: float,
           acceptance_radius_m: float, speed_ref_mps: float, constants: tuple[float, float, float, float, float],
           course_offsets_rad: Array, speed_factors: Array, targets_north_m: Array, targets_east_m: Array,
           targets_vn_mps: Array, targets_ve_mps: Array, safe_distance_m: Array, answered: NDArray[np.bool_],
@@ -246,9 +243,9 @@ def _roll(nodes: Array, return_time: Array, release: Array, release_leg: NDArray
     """Roll out candidates ``lane`` from node ``begin`` on (ascending) into their columns of the outputs, in place.
 
     Rollout i is candidate lane[i]; from node begin[i] on, from the state ``start[:, i]`` (north, east (m), χ (rad),
-    cos χ, sin χ, U (m/s)) on leg start_leg[i], it writes that candidate's nodes (``nodes``, (4, n_nodes + 1,
-    n_candidates)), its return time (``return_time``) and, at its release, its state there (``release``: χ, cos χ,
-    sin χ, U; ``release_leg``: the active leg), with the offsets ``course_offsets_rad[i]``, ``speed_factors[i]``;
+    cos χ, sin χ, U (m/s), the active leg), it writes that candidate's nodes (``nodes``, (4, n_nodes + 1,
+    n_candidates)) and, at its release, the return time (s) and the state there without the position (``release``,
+    (6, n_candidates)), with the offsets ``course_offsets_rad[i]``, ``speed_factors[i]``;
     only the ``answered`` targets hold them. The rollouts advance in lock-step; at each node, in passes over those
     begun: the node; the leg switching and cross-track error; the release test of those still held (the targets'
     positions at the node computed once); the LOS course command (one C library ``atan`` each); then one RK4 step
@@ -287,7 +284,7 @@ def _roll(nodes: Array, return_time: Array, release: Array, release_leg: NDArray
             i = n_begun
             north[i], east[i], course[i], cos_course[i], sin_course[i], speed[i] = \
                 start[0, i], start[1, i], start[2, i], start[3, i], start[4, i], start[5, i]
-            active_leg[i], offset[i], speed_cmd[i] = start_leg[i], course_offsets_rad[i], \
+            active_leg[i], offset[i], speed_cmd[i] = int(start[6, i]), course_offsets_rad[i], \
                 speed_ref_mps * speed_factors[i]
             if n_answered > 0 and (offset[i] != 0.0 or speed_factors[i] != 1.0):
                 held[n_held] = i
@@ -314,10 +311,9 @@ def _roll(nodes: Array, return_time: Array, release: Array, release_leg: NDArray
                 holding[i] = _holding(north[i], east[i], node_vn[k], node_ve[k], legs, lookahead_m, active_leg[i],
                                       cross[i], speed_ref_mps, tn, te, tvn, tve, safe2, holding[i])
                 if holding[i] < 0:
-                    return_time[k], offset[i], speed_cmd[i] = t, 0.0, speed_ref_mps * 1.0
-                    release[0, k], release[1, k], release[2, k], release[3, k] = \
-                        course[i], cos_course[i], sin_course[i], speed[i]
-                    release_leg[k] = active_leg[i]
+                    offset[i], speed_cmd[i] = 0.0, speed_ref_mps * 1.0
+                    release[0, k], release[1, k], release[2, k], release[3, k], release[4, k], release[5, k] = \
+                        t, course[i], cos_course[i], sin_course[i], speed[i], active_leg[i]
                 else:
                     held[still] = i
                     still += 1
@@ -343,57 +339,56 @@ def _nodes(north_m: float, east_m: float, course_rad: float, speed_mps: float, l
            constants: tuple[float, float, float, float, float], course_offsets_rad: Array, speed_factors: Array,
            targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
            safe_distance_m: Array, answered: NDArray[np.bool_],
-           step_s: float) -> tuple[Array, Array, Array, NDArray[np.int64]]:
-    """Every candidate's rollout from the ship's state (:func:`_roll`): the nodes, return times and release states.
+           step_s: float) -> tuple[Array, Array]:
+    """Every candidate's rollout from the ship's state (:func:`_roll`): the nodes and the releases.
 
-    The nodes are (4, n_nodes + 1, n_candidates): north, east, v_north, v_east; the return times inf, the release
-    states (4, n_candidates) NaN and the legs −1 for a candidate never released.
+    The nodes are (4, n_nodes + 1, n_candidates): north, east, v_north, v_east; the releases (6, n_candidates) the
+    return time (s), then the state at the release node (:attr:`OwnPrediction.release_state`): inf, then NaN and −1
+    for a candidate never released (one block: each array a compiled call returns costs its boxing).
     """
     n_cand = course_offsets_rad.shape[0]
-    start = np.empty((6, n_cand))
-    start[0], start[1], start[2], start[3], start[4], start[5] = \
-        north_m, east_m, course_rad, np.cos(course_rad), np.sin(course_rad), speed_mps
-    nodes, return_time = np.empty((4, n_nodes + 1, n_cand)), np.full(n_cand, np.inf)
-    release, release_leg = np.full((4, n_cand), np.nan), np.full(n_cand, -1, dtype=np.int64)
-    _roll(nodes, return_time, release, release_leg, np.arange(n_cand), np.zeros(n_cand, dtype=np.int64), start,
-          np.full(n_cand, leg, dtype=np.int64), legs, lookahead_m, acceptance_radius_m, speed_ref_mps, constants,
+    start = np.empty((7, n_cand))
+    start[0], start[1], start[2], start[3], start[4], start[5], start[6] = \
+        north_m, east_m, course_rad, np.cos(course_rad), np.sin(course_rad), speed_mps, leg
+    nodes, release = np.empty((4, n_nodes + 1, n_cand)), np.full((6, n_cand), np.nan)
+    release[0], release[5] = np.inf, -1.0
+    _roll(nodes, release, np.arange(n_cand), np.zeros(n_cand, dtype=np.int64), start, legs, lookahead_m, acceptance_radius_m, speed_ref_mps, constants,
           course_offsets_rad, speed_factors, targets_north_m, targets_east_m, targets_vn_mps, targets_ve_mps,
           safe_distance_m, answered, step_s)
-    return nodes, return_time, release, release_leg
+    return nodes, release
 
 
 @njit(cache=True, error_model="numpy")
-def _nodes_again(earlier_nodes: Array, earlier_return_time: Array, earlier_release: Array,
-                 earlier_release_leg: NDArray[np.int64], legs: Array, lookahead_m: float, acceptance_radius_m: float,
-                 speed_ref_mps: float, constants: tuple[float, float, float, float, float], course_offsets_rad: Array,
+def _nodes_again(earlier_nodes: Array, earlier_return_time: Array, earlier_release: Array, legs: Array,
+                 lookahead_m: float, acceptance_radius_m: float, speed_ref_mps: float, constants: tuple[float, float, float, float, float], course_offsets_rad: Array,
                  speed_factors: Array, targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array,
                  targets_ve_mps: Array, safe_distance_m: Array, answered: NDArray[np.bool_],
-                 step_s: float) -> tuple[Array, Array, Array, NDArray[np.int64]]:
+                 step_s: float) -> tuple[Array, Array]:
     """:func:`_nodes` for more answered targets from an earlier rollout (its nodes, return times, release states).
 
     A candidate the earlier rollout released at node c is rolled out again from its state there, held (it was held
     up to that node and its nodes up to it are the earlier ones, see :func:`predict_own`); the others are copied.
     """
-    nodes, return_time = earlier_nodes.copy(), earlier_return_time.copy()
-    release, release_leg = earlier_release.copy(), earlier_release_leg.copy()
-    released = np.flatnonzero(np.isfinite(return_time))
-    at = np.rint(return_time[released] / step_s).astype(np.int64)  # the node c of a return time c·h
+    nodes, release = earlier_nodes.copy(), np.empty((6, earlier_return_time.shape[0]))
+    release[0], release[1:] = earlier_return_time, earlier_release
+    released = np.flatnonzero(np.isfinite(earlier_return_time))
+    at = np.rint(earlier_return_time[released] / step_s).astype(np.int64)  # the node c of a return time c·h
     order = np.argsort(at, kind="mergesort")
     lane, begin = released[order], at[order]
     n_run = lane.shape[0]
-    start, start_leg = np.empty((6, n_run)), np.empty(n_run, dtype=np.int64)
-    offsets, factors = np.empty(n_run), np.empty(n_run)
+    start, offsets, factors = np.empty((7, n_run)), np.empty(n_run), np.empty(n_run)
     for i in range(n_run):
         k, c = lane[i], begin[i]
         start[0, i], start[1, i] = nodes[0, c, k], nodes[1, c, k]
-        start[2, i], start[3, i], start[4, i], start[5, i] = release[0, k], release[1, k], release[2, k], release[3, k]
-        start_leg[i], offsets[i], factors[i] = release_leg[k], course_offsets_rad[k], speed_factors[k]
-        return_time[k], release_leg[k] = np.inf, -1
-        release[0, k], release[1, k], release[2, k], release[3, k] = np.nan, np.nan, np.nan, np.nan
-    _roll(nodes, return_time, release, release_leg, lane, begin, start, start_leg, legs, lookahead_m,
+        for r in range(5):
+            start[2 + r, i] = release[1 + r, k]
+        offsets[i], factors[i] = course_offsets_rad[k], speed_factors[k]
+        release[0, k], release[1, k], release[2, k], release[3, k], release[4, k], release[5, k] = \
+            np.inf, np.nan, np.nan, np.nan, np.nan, -1.0
+    _roll(nodes, release, lane, begin, start, legs, lookahead_m,
           acceptance_radius_m, speed_ref_mps, constants, offsets, factors, targets_north_m, targets_east_m,
           targets_vn_mps, targets_ve_mps, safe_distance_m, answered, step_s)
-    return nodes, return_time, release, release_leg
+    return nodes, release
 
 
 def predict_own(north_m: float, east_m: float, course_rad: float, speed_mps: float, leg: int,
@@ -424,17 +419,16 @@ def predict_own(north_m: float, east_m: float, course_rad: float, speed_mps: flo
               f64(speed_factors), f64(targets_north_m), f64(targets_east_m), f64(targets_vn_mps), f64(targets_ve_mps),
               f64(safe_distance_m), answered, float(h))
     if earlier is not None and earlier.answered.any() and not (earlier.answered & ~answered).any():
-        nodes, return_time, release, release_leg = _nodes_again(
-            earlier.nodes, earlier.return_time_s, earlier.release_state, earlier.release_leg, *shared)
+        nodes, release = _nodes_again(earlier.nodes, earlier.return_time_s, earlier.release_state, *shared)
     else:
-        nodes, return_time, release, release_leg = _nodes(
+        nodes, release = _nodes(
             float(north_m), float(east_m), float(course_rad), float(speed_mps), int(leg), n_nodes, *shared)
     basis, first = _hermite_basis(float(h), float(params.sample_step_s), n_nodes, int(params.n_samples))
     time_s: Array = np.asarray(np.arange(params.n_samples + 1) * params.sample_step_s, dtype=np.float64)
     answered = answered.copy()
-    for a in (time_s, nodes, basis, first, return_time, answered, release, release_leg):
+    for a in (time_s, nodes, basis, first, release, answered):
         a.setflags(write=False)
-    return OwnPrediction(time_s, nodes, basis, first, float(h), return_time, answered, release, release_leg)
+    return OwnPrediction(time_s, nodes, basis, first, float(h), release[0], answered, release[1:])
 
 
 @njit(cache=True)
