@@ -149,9 +149,9 @@ def test_target_prediction_is_a_straight_line(run_by_id):
 
 @pytest.mark.parametrize("seed", [14, 22, 24, 29, 36, 38, 39, 0, 2])
 def test_a_rollout_repeated_for_more_targets_is_the_full_rollout_bit_for_bit(seed):
-    # predict_own(earlier=...) re-runs only the candidates the first rollout released (when they are at most half;
-    # the first seeds, on a 120 s horizon, are such geometries, the last two release more); the truth is the
-    # rollout of every candidate with the larger set of answered targets
+    # predict_own(earlier=...) re-runs only the candidates the first rollout released, each from its release node
+    # (the first seeds, on a 120 s horizon, release at most half of them, the last two more); the truth is the
+    # rollout of every candidate with the larger set of answered targets (test_core_prediction_restart.py: more)
     from colav_explain.sim.guidance import RouteGeometry
     from colav_explain.sim.vessels import TELEMETRON
 

@@ -118,7 +118,8 @@ def test_the_restarted_second_rollout_is_the_full_rollout_bit_for_bit(drawn):
     c = _release_nodes(earlier)
     n_nodes = earlier.nodes.shape[1] - 1
     for label, hit in (("released at the first node", (c == 0).any()), ("at the last", (c == n_nodes - 1).any()),
-                       ("never", (HELD & (c < 0)).any()), ("a leg switch after a restart", _switches_after_restart(case[0], earlier, full))):
+                       ("never", (HELD & (c < 0)).any()),
+                       ("a leg switch after a restart", _switches_after_restart(case[0], earlier, full))):
         if hit:
             event(label)
 

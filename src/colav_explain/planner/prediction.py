@@ -352,18 +352,18 @@ def _nodes(north_m: float, east_m: float, course_rad: float, speed_mps: float, l
         north_m, east_m, course_rad, np.cos(course_rad), np.sin(course_rad), speed_mps, leg
     nodes, release = np.empty((4, n_nodes + 1, n_cand)), np.full((6, n_cand), np.nan)
     release[0], release[5] = np.inf, -1.0
-    _roll(nodes, release, np.arange(n_cand), np.zeros(n_cand, dtype=np.int64), start, legs, lookahead_m, acceptance_radius_m, speed_ref_mps, constants,
-          course_offsets_rad, speed_factors, targets_north_m, targets_east_m, targets_vn_mps, targets_ve_mps,
-          safe_distance_m, answered, step_s)
+    _roll(nodes, release, np.arange(n_cand), np.zeros(n_cand, dtype=np.int64), start, legs, lookahead_m,
+          acceptance_radius_m, speed_ref_mps, constants, course_offsets_rad, speed_factors, targets_north_m,
+          targets_east_m, targets_vn_mps, targets_ve_mps, safe_distance_m, answered, step_s)
     return nodes, release
 
 
 @njit(cache=True, error_model="numpy")
 def _nodes_again(earlier_nodes: Array, earlier_return_time: Array, earlier_release: Array, legs: Array,
-                 lookahead_m: float, acceptance_radius_m: float, speed_ref_mps: float, constants: tuple[float, float, float, float, float], course_offsets_rad: Array,
-                 speed_factors: Array, targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array,
-                 targets_ve_mps: Array, safe_distance_m: Array, answered: NDArray[np.bool_],
-                 step_s: float) -> tuple[Array, Array]:
+                 lookahead_m: float, acceptance_radius_m: float, speed_ref_mps: float,
+                 constants: tuple[float, float, float, float, float], course_offsets_rad: Array, speed_factors: Array,
+                 targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
+                 safe_distance_m: Array, answered: NDArray[np.bool_], step_s: float) -> tuple[Array, Array]:
     """:func:`_nodes` for more answered targets from an earlier rollout (its nodes, return times, release states).
 
     A candidate the earlier rollout released at node c is rolled out again from its state there, held (it was held
