@@ -65,7 +65,7 @@ class OwnPrediction:
     """(n_targets,) the targets whose passing released the offsets (the others were not waited for)."""
     release_state: Array
     """(5, n_candidates) course χ (rad), cos χ, sin χ, speed (m/s) and the active route leg (an integer, exact as a
-    float) at the node of each candidate's release (NaN and −1: never released); with that node's position the
+    float) at the node of each candidate's release (zeros and −1: never released); with that node's position the
     rollout's whole state there, from which a rollout for more answered targets restarts (:func:`predict_own`)."""
     _samples: Array | None = field(default=None, init=False, repr=False, compare=False)
 
@@ -343,14 +343,14 @@ def _nodes(north_m: float, east_m: float, course_rad: float, speed_mps: float, l
     """Every candidate's rollout from the ship's state (:func:`_roll`): the nodes and the releases.
 
     The nodes are (4, n_nodes + 1, n_candidates): north, east, v_north, v_east; the releases (6, n_candidates) the
-    return time (s), then the state at the release node (:attr:`OwnPrediction.release_state`): inf, then NaN and −1
+    return time (s), then the state at the release node (:attr:`OwnPrediction.release_state`): inf, then zeros and −1
     for a candidate never released (one block: each array a compiled call returns costs its boxing).
     """
     n_cand = course_offsets_rad.shape[0]
     start = np.empty((7, n_cand))
     start[0], start[1], start[2], start[3], start[4], start[5], start[6] = \
         north_m, east_m, course_rad, np.cos(course_rad), np.sin(course_rad), speed_mps, leg
-    nodes, release = np.empty((4, n_nodes + 1, n_cand)), np.full((6, n_cand), np.nan)
+    nodes, release = np.empty((4, n_nodes + 1, n_cand)), np.zeros((6, n_cand))
     release[0], release[5] = np.inf, -1.0
     _roll(nodes, release, np.arange(n_cand), np.zeros(n_cand, dtype=np.int64), start, legs, lookahead_m,
           acceptance_radius_m, speed_ref_mps, constants, course_offsets_rad, speed_factors, targets_north_m,
@@ -384,7 +384,7 @@ def _nodes_again(earlier_nodes: Array, earlier_return_time: Array, earlier_relea
             start[2 + r, i] = release[1 + r, k]
         offsets[i], factors[i] = course_offsets_rad[k], speed_factors[k]
         release[0, k], release[1, k], release[2, k], release[3, k], release[4, k], release[5, k] = \
-            np.inf, np.nan, np.nan, np.nan, np.nan, -1.0
+            np.inf, 0.0, 0.0, 0.0, 0.0, -1.0
     _roll(nodes, release, lane, begin, start, legs, lookahead_m,
           acceptance_radius_m, speed_ref_mps, constants, offsets, factors, targets_north_m, targets_east_m,
           targets_vn_mps, targets_ve_mps, safe_distance_m, answered, step_s)
