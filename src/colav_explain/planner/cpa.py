@@ -48,6 +48,8 @@ _MARGIN_REL = 1e-9
 """A box is widened by 1 nm + 1e-9 of its largest coordinate; a sample rounds by ~1e-15 of the values it sums."""
 _BOUND_SHRINK = 1.0 - 1e-12
 """The squared gap is shrunk by this factor: the rounding of its own square and sum can never lift it above a d²."""
+_BLOCK = 8
+"""Candidates whose nodes are copied together: one cache line of each (row, node) of the (4, nodes, k) block."""
 
 
 @njit(cache=True, error_model="numpy")
@@ -87,7 +89,27 @@ def _target_boxes(targets_north_m: Array, targets_east_m: Array, first: NDArray[
     return box
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy", inline="always")
+def _hazard_run(tn: Array, te: Array, own_n: Array, own_e: Array, own_vn: Array, own_ve: Array, time_power: Array,
+                lo: int, hi: int, tvn: float, tve: float, safe2: float, floor2: float, k_coll: float, half_q: float,
+                sample_d2: Array, sample_value: Array) -> None:
+    """Each sample's d² and C·R (0 beyond d_safe,i and at the first sample) from ``lo`` to ``hi``, without a branch.
+
+    One loop LLVM vectorises; inlined, so that a constant ``half_q`` (the square) takes ``_power``'s branches out.
+    """
+    for j in range(np.uint64(lo), np.uint64(hi)):
+        dn, de = tn[j] - own_n[j], te[j] - own_e[j]
+        d2 = dn * dn + de * de
+        rvn, rve = own_vn[j] - tvn, own_ve[j] - tve
+        ratio = safe2 / (d2 if d2 >= 1.0 else 1.0)
+        rel2 = max(rvn * rvn + rve * rve, floor2)
+        value = k_coll * rel2 * (_power(ratio, half_q) / time_power[j])
+        sample_d2[j], sample_value[j] = d2, (value if d2 <= safe2 else 0.0)
+    if lo == 0:
+        sample_value[0] = 0.0
+
+
+@njit(cache=True, error_model="numpy")
 def cpa_and_hazard(nodes: Array, basis: Array, first: NDArray[np.int64], step_s: float, time_s: Array,
                    targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
                    targets_course_rad: Array, own_course_rad: float, safe_distance_m: Array,
@@ -129,112 +151,134 @@ def cpa_and_hazard(nodes: Array, basis: Array, first: NDArray[np.int64], step_s:
         usable[a] = first[a + 1] > first[a]
         beyond[a] = usable[a] and basis[4, first[a + 1] - 1] > 1.0
     target_box = _target_boxes(targets_north_m, targets_east_m, first, n_intervals)
-    own, own_box = np.empty((4, nodes.shape[1])), np.empty((4, n_intervals))
-    own_n, own_e = np.empty(n_j), np.empty(n_j)
+    n_nodes = nodes.shape[1]
+    block, own = np.empty((4, n_nodes, _BLOCK)), np.empty((4, n_nodes))
+    own_box = np.empty((4, n_intervals))
+    own_n, own_e, own_vn, own_ve = np.empty(n_j), np.empty(n_j), np.empty(n_j), np.empty(n_j)
+    sample_d2, sample_value = np.empty(n_j), np.empty(n_j)
     done = np.empty(n_intervals, dtype=np.bool_)
     bound = np.empty(n_intervals)
     bound_bits = bound.view(np.int64)  # bounds ≥ 0: their bit patterns order as the values do (minima vectorise)
-    visits = np.empty(2 * n_intervals + 2, dtype=np.int64)
+    visit = np.empty(n_intervals + 2, dtype=np.int64)
     for k in range(n_cand):
-        for c in range(nodes.shape[1]):  # this candidate's nodes, contiguous
-            own[0, c], own[1, c], own[2, c], own[3, c] = nodes[0, c, k], nodes[1, c, k], nodes[2, c, k], nodes[3, c, k]
+        m = k % _BLOCK
+        if m == 0:  # the next _BLOCK candidates' nodes: one cache line (and page) of each row × node of ``nodes``
+            for q in range(4):
+                for c in range(n_nodes):
+                    for b in range(min(_BLOCK, n_cand - k)):
+                        block[q, c, b] = nodes[q, c, k + b]
+        for c in range(n_nodes):  # this candidate's nodes, contiguous
+            own[0, c], own[1, c], own[2, c], own[3, c] = block[0, c, m], block[1, c, m], block[2, c, m], block[3, c, m]
         _own_boxes(own, step_s, own_box)
         done[:] = False
         for i in range(n_targets):
             tvn, tve = targets_vn_mps[i], targets_ve_mps[i]
+            tn, te = targets_north_m[i], targets_east_m[i]
+            least = np.int64(0x7FF0000000000000)  # the bits of inf
             for a in range(n_intervals):
                 gap_n = max(max(target_box[i, 0, a] - own_box[1, a], own_box[0, a] - target_box[i, 1, a]), 0.0)
                 gap_e = max(max(target_box[i, 2, a] - own_box[3, a], own_box[2, a] - target_box[i, 3, a]), 0.0)
                 bound[a] = 0.0 if beyond[a] else (gap_n * gap_n + gap_e * gap_e) * _BOUND_SHRINK
-            least = bound_bits[0]
-            for a in range(n_intervals):
                 least = min(least, bound_bits[a])
-            start = 0
-            while bound_bits[start] != least:
-                start += 1
+            start = n_intervals
+            for a in range(n_intervals):
+                start = min(start, a if bound_bits[a] == least else n_intervals)
+            start = min(start, last_a)  # (every bound inf or not a number: any interval)
             safe2 = safe_distance_m[i] * safe_distance_m[i]
-            best_d2, best_j, best_a, top, top_j = np.inf, n_j, 0, 0.0, 0
-            # the intervals visited, in three phases: the CPA (the interval of least bound first, then every other
-            # one that might hold a d² as small), the last sample (tail, passing geometry), the hazard (every sample
-            # within d_safe,i, on the intervals that may come within it); a sample's position is made once per
-            # candidate (``done``), here only, with the sampling's expressions
-            visits[0], n_visits, tail_at, pos = start, 1, n_j, 0
-            while pos < n_visits:
-                a = visits[pos]
-                if pos < tail_at and bound[a] > best_d2:
-                    pos += 1
-                    continue
-                if not done[a]:
-                    done[a] = True
-                    n_a, e_a, vn_a, ve_a = own[0, a], own[1, a], own[2, a], own[3, a]
-                    n_b, e_b, vn_b, ve_b = own[0, a + 1], own[1, a + 1], own[2, a + 1], own[3, a + 1]
+            best_d2, best_j, top, top_j = np.inf, n_j, 0.0, 0
+            # the intervals are visited in two rounds, each a list made without branches. When the target counts and
+            # the least bound is within d_safe,i (the hazard): first every interval whose bound is within d_safe,i,
+            # in runs of consecutive ones, every sample's d² and C·R (0 beyond d_safe,i) in one loop LLVM vectorises,
+            # then the first least d² and the first largest C·R; with a sample within d_safe,i its least d² is the
+            # CPA (every other interval's bound is beyond d_safe,i). Else the CPA: first the interval of least bound,
+            # then every other interval whose bound does not exceed the least d² found (ties: a d² equal to the best
+            # replaces it only from an earlier sample). The second round also makes the last sample (tail, passing
+            # geometry) and the first (the CPA when no d² compares: not a number). A sample's position and velocity
+            # are made once per candidate (``done``), here only, with the sampling's expressions.
+            hazard = counted[i] and bound[start] <= safe2
+            for rnd in range(2):
+                n_visit = 0
+                if rnd == 0 and hazard:
+                    for c in range(n_intervals):
+                        visit[n_visit] = c
+                        n_visit += bound[c] <= safe2
+                elif rnd == 0:
+                    visit[0], n_visit = start, 1
+                elif not (hazard and best_d2 <= safe2):
+                    searched = safe2 if hazard else -1.0  # the bounds of the intervals searched in the first round
+                    for c in range(n_intervals):
+                        visit[n_visit] = c
+                        n_visit += (bound[c] <= best_d2) & (bound[c] > searched) & (c != start)
+                n_search = n_visit
+                if rnd == 1:
+                    visit[n_visit], visit[n_visit + 1] = last_a, 0
+                    n_visit += 2 if best_d2 == np.inf else 1
+                for p in range(n_visit):
+                    c = visit[p]
+                    if not done[c]:
+                        done[c] = True
+                        n_a, e_a, vn_a, ve_a = own[0, c], own[1, c], own[2, c], own[3, c]
+                        n_b, e_b, vn_b, ve_b = own[0, c + 1], own[1, c + 1], own[2, c + 1], own[3, c + 1]
+                        for j in range(np.uint64(first[c]), np.uint64(first[c + 1])):
+                            h00, h10, h01, h11, w, w0 = b0[j], b1[j], b2[j], b3[j], s_row[j], rest_row[j]
+                            own_n[j] = hermite_point(h00, h10, h01, h11, n_a, vn_a, n_b, vn_b)
+                            own_e[j] = hermite_point(h00, h10, h01, h11, e_a, ve_a, e_b, ve_b)
+                            own_vn[j], own_ve[j] = hermite_rate(w, w0, vn_a, vn_b), hermite_rate(w, w0, ve_a, ve_b)
+                p = 0
+                while rnd == 0 and hazard and p < n_search:
+                    q = p + 1
+                    while q < n_search and visit[q] == visit[q - 1] + 1:
+                        q += 1
+                    lo, hi = first[visit[p]], first[visit[q - 1] + 1]
+                    if half_q == 2.0:  # the default q = 4: a square, no pow in the loop (LLVM would speculate it)
+                        _hazard_run(tn, te, own_n, own_e, own_vn, own_ve, time_power, lo, hi, tvn, tve, safe2,
+                                    floor2, k_coll, 2.0, sample_d2, sample_value)
+                    else:
+                        _hazard_run(tn, te, own_n, own_e, own_vn, own_ve, time_power, lo, hi, tvn, tve, safe2,
+                                    floor2, k_coll, half_q, sample_d2, sample_value)
+                    for j in range(np.uint64(lo), np.uint64(hi)):
+                        if sample_d2[j] < best_d2:
+                            best_d2, best_j = sample_d2[j], np.int64(j)
+                        if sample_value[j] > top:
+                            top, top_j = sample_value[j], np.int64(j)
+                    p = q
+                for p in range(0 if rnd == 0 and hazard else n_search):
+                    a = visit[p]
+                    if bound[a] > best_d2:
+                        continue
                     for j in range(np.uint64(first[a]), np.uint64(first[a + 1])):
-                        h00, h10, h01, h11 = b0[j], b1[j], b2[j], b3[j]
-                        own_n[j] = hermite_point(h00, h10, h01, h11, n_a, vn_a, n_b, vn_b)
-                        own_e[j] = hermite_point(h00, h10, h01, h11, e_a, ve_a, e_b, ve_b)
-                if pos < tail_at:
-                    for j in range(first[a], first[a + 1]):
-                        dn, de = targets_north_m[i, j] - own_n[j], targets_east_m[i, j] - own_e[j]
+                        dn, de = tn[j] - own_n[j], te[j] - own_e[j]
                         d2 = dn * dn + de * de
-                        if d2 < best_d2 or (d2 == best_d2 and j < best_j):
-                            best_d2, best_j, best_a = d2, j, a
-                    if pos == 0:  # then every other interval whose bound does not exceed this least d², in order
-                        for c in range(n_intervals):
-                            if bound[c] <= best_d2 and c != start and usable[c]:  # rarely: a predictable branch
-                                visits[n_visits] = c
-                                n_visits += 1
-                        tail_at = n_visits
-                        visits[n_visits] = last_a
-                        n_visits += 1
-                elif pos == tail_at:
-                    if best_j == n_j:  # no sample compares (not a number; every interval was searched): the first
-                        best_j, best_a = 0, 0
-                    vn_c = hermite_rate(s_row[best_j], rest_row[best_j], own[2, best_a], own[2, best_a + 1])
-                    ve_c = hermite_rate(s_row[best_j], rest_row[best_j], own[3, best_a], own[3, best_a + 1])
-                    out[0, k, i], out[1, k, i] = np.sqrt(best_d2), time_s[best_j]
-                    rel_n, rel_e = targets_north_m[i, best_j] - own_n[best_j], targets_east_m[i, best_j] - own_e[best_j]
-                    out[4, k, i], out[6, k, i] = np.nan, np.nan
-                    last_vn = hermite_rate(s_row[last], rest_row[last], own[2, last_a], own[2, last_a + 1])
-                    last_ve = hermite_rate(s_row[last], rest_row[last], own[3, last_a], own[3, last_a + 1])
-                    rn, re = targets_north_m[i, last] - own_n[last], targets_east_m[i, last] - own_e[last]
-                    wn, we = tvn - last_vn, tve - last_ve
-                    w2, closing = wn * wn + we * we, -(rn * wn + re * we)
-                    if tail_s > 0.0 and w2 > 0.0 and closing > 0.0:
-                        t_tail = min(closing / w2, tail_s)
-                        cn, ce = rn + wn * t_tail, re + we * t_tail
-                        tail_d2 = cn * cn + ce * ce
-                        if tail_d2 < best_d2:
-                            out[0, k, i], out[1, k, i] = np.sqrt(tail_d2), time_s[last] + t_tail
-                            rel_n, rel_e, vn_c, ve_c = cn, ce, last_vn, last_ve
-                        if counted[i] and tail_d2 <= safe2:
-                            ratio = safe2 / (tail_d2 if tail_d2 >= 1.0 else 1.0)
-                            value = k_coll * max(w2, floor2) * (_power(ratio, half_q)
-                                                                / _power(time_s[last] + t_tail, p_exponent))
-                            out[5, k, i], out[6, k, i] = value, time_s[last] + t_tail
-                    # passing geometry at the CPA
-                    heading = np.arctan2(ve_c, vn_c) if np.hypot(vn_c, ve_c) > 0.1 else own_course_rad
-                    side[k, i] = 1 if wrap_kernel(np.arctan2(rel_e, rel_n) - heading) >= 0.0 else -1
-                    ahead[k, i] = (-rel_n * t_cos[i] - rel_e * t_sin[i]) > 1e-6
-                    out[2, k, i] = wrap_kernel(np.arctan2(-rel_e, -rel_n) - targets_course_rad[i])
-                    if counted[i] and best_d2 <= safe2:  # the hazard over the samples
-                        for c in range(n_intervals):
-                            if bound[c] <= safe2 and usable[c]:
-                                visits[n_visits] = c
-                                n_visits += 1
-                else:
-                    vn_a, vn_b, ve_a, ve_b = own[2, a], own[2, a + 1], own[3, a], own[3, a + 1]
-                    for j in range(max(first[a], 1), first[a + 1]):
-                        dn, de = targets_north_m[i, j] - own_n[j], targets_east_m[i, j] - own_e[j]
-                        d2 = dn * dn + de * de
-                        if d2 <= safe2:
-                            rvn = hermite_rate(s_row[j], rest_row[j], vn_a, vn_b) - tvn
-                            rve = hermite_rate(s_row[j], rest_row[j], ve_a, ve_b) - tve
-                            ratio = safe2 / (d2 if d2 >= 1.0 else 1.0)
-                            rel2 = max(rvn * rvn + rve * rve, floor2)
-                            value = k_coll * rel2 * (_power(ratio, half_q) / time_power[j])
-                            if value > top:
-                                top, top_j = value, j
-                pos += 1
+                        if d2 < best_d2 or (d2 == best_d2 and np.int64(j) < best_j):
+                            best_d2, best_j = d2, np.int64(j)
+            if best_j == n_j:  # no sample compares (not a number; every interval was searched): the first
+                best_j = 0
+            # the CPA, the tail and the passing geometry
+            vn_c, ve_c = own_vn[best_j], own_ve[best_j]
+            out[0, k, i], out[1, k, i] = np.sqrt(best_d2), time_s[best_j]
+            rel_n, rel_e = tn[best_j] - own_n[best_j], te[best_j] - own_e[best_j]
+            out[4, k, i], out[6, k, i] = np.nan, np.nan
+            last_vn, last_ve = own_vn[last], own_ve[last]
+            rn, re = tn[last] - own_n[last], te[last] - own_e[last]
+            wn, we = tvn - last_vn, tve - last_ve
+            w2, closing = wn * wn + we * we, -(rn * wn + re * we)
+            if tail_s > 0.0 and w2 > 0.0 and closing > 0.0:
+                t_tail = min(closing / w2, tail_s)
+                cn, ce = rn + wn * t_tail, re + we * t_tail
+                tail_d2 = cn * cn + ce * ce
+                if tail_d2 < best_d2:
+                    out[0, k, i], out[1, k, i] = np.sqrt(tail_d2), time_s[last] + t_tail
+                    rel_n, rel_e, vn_c, ve_c = cn, ce, last_vn, last_ve
+                if counted[i] and tail_d2 <= safe2:
+                    ratio = safe2 / (tail_d2 if tail_d2 >= 1.0 else 1.0)
+                    value = k_coll * max(w2, floor2) * (_power(ratio, half_q)
+                                                        / _power(time_s[last] + t_tail, p_exponent))
+                    out[5, k, i], out[6, k, i] = value, time_s[last] + t_tail
+            # passing geometry at the CPA
+            heading = np.arctan2(ve_c, vn_c) if np.hypot(vn_c, ve_c) > 0.1 else own_course_rad
+            side[k, i] = 1 if wrap_kernel(np.arctan2(rel_e, rel_n) - heading) >= 0.0 else -1
+            ahead[k, i] = (-rel_n * t_cos[i] - rel_e * t_sin[i]) > 1e-6
+            out[2, k, i] = wrap_kernel(np.arctan2(-rel_e, -rel_n) - targets_course_rad[i])
             if top > 0.0:
                 out[3, k, i], out[4, k, i] = top, time_s[top_j]
     return out, side, ahead
