@@ -266,3 +266,34 @@ def test_a_plan_leaves_the_samples_unmade():
     result = plan(bench_observation(4), NOMINAL_MEMORY, SbmpcParams())
     assert result.prediction._samples is None  # the planner read only the nodes
     assert result.prediction.north_m.shape == (result.course_offsets_rad.size, SbmpcParams().n_samples + 1)
+
+
+def test_the_side_on_and_beside_the_heading_line_and_at_the_moving_speed_is_the_brute_force():
+    # the kernel takes the side from the sign of the cross product where it is clearly not 0 and from the angles
+    # otherwise: targets exactly ahead, astern and abeam of the CPA and off the heading line by a few nm (angles),
+    # by a mm (cross product); own speeds at, just below and just above the 0.1 m/s where the heading becomes the
+    # own course; candidates of 8 + 3 (the copy of the nodes in blocks of 8)
+    step, sample, n_samples = 5.0, 1.0, 40
+    n_nodes = node_count(step, sample, n_samples)
+    basis, first = _hermite_basis(step, sample, n_nodes, n_samples)
+    time_s = np.arange(n_samples + 1) * sample
+    speeds = [5.0, 0.1, math.nextafter(0.1, 0.0), math.nextafter(0.1, 1.0), 0.0999999, 0.1000001, 0.09, 0.0]
+    nodes = np.zeros((4, n_nodes + 1, len(speeds) + 3))
+    for k, speed in enumerate(speeds + [5.0, 3.0, 0.05]):
+        course = 0.0 if k < len(speeds) else 0.7 * k
+        vn, ve = speed * math.cos(course), speed * math.sin(course)
+        t = np.arange(n_nodes + 1) * step
+        nodes[0, :, k], nodes[1, :, k], nodes[2, :, k], nodes[3, :, k] = vn * t, ve * t, vn, ve
+    offsets = [0.0, 1e-9, -1e-9, 1e-3, -1e-3]
+    places = [(1000.0, e) for e in offsets] + [(-300.0, e) for e in offsets] + [(100.0 + e, 500.0) for e in offsets]
+    places += [(0.0, 0.0), (100.0, 0.0)]  # on the own ship's track at its CPA (d = 0 m for the stopped ones)
+    n_targets = len(places)
+    tn = np.array([[n] * (n_samples + 1) for n, _ in places])
+    te = np.array([[e] * (n_samples + 1) for _, e in places])
+    zeros = np.zeros(n_targets)
+    for own_course in (0.0, 0.3, -2.0):
+        for tail_s in (0.0, 60.0):
+            args = (tn, te, zeros, zeros, np.linspace(-3.0, 3.0, n_targets), own_course, np.full(n_targets, 200.0),
+                    np.ones(n_targets, dtype=bool), 0.5, 0.5, 4.0, 0.0, tail_s)
+            got = cpa_and_hazard(nodes, basis, first, step, time_s, *args)
+            assert_same(got, brute_force(hermite_samples(nodes, basis, first), time_s, *args))

@@ -136,6 +136,7 @@ def cpa_and_hazard(nodes: Array, basis: Array, first: NDArray[np.int64], step_s:
     side = np.empty((n_cand, n_targets), dtype=np.int64)
     ahead = np.empty((n_cand, n_targets), dtype=np.bool_)
     t_cos, t_sin = np.cos(targets_course_rad), np.sin(targets_course_rad)
+    own_cos, own_sin = np.cos(own_course_rad), np.sin(own_course_rad)
     last = n_j - 1
     last_a = n_intervals - 1
     while first[last_a] > last:
@@ -152,7 +153,7 @@ def cpa_and_hazard(nodes: Array, basis: Array, first: NDArray[np.int64], step_s:
         beyond[a] = usable[a] and basis[4, first[a + 1] - 1] > 1.0
     target_box = _target_boxes(targets_north_m, targets_east_m, first, n_intervals)
     n_nodes = nodes.shape[1]
-    block, own = np.empty((4, n_nodes, _BLOCK)), np.empty((4, n_nodes))
+    block = np.empty((_BLOCK, 4, n_nodes))  # the nodes of _BLOCK candidates, each contiguous
     own_box = np.empty((4, n_intervals))
     own_n, own_e, own_vn, own_ve = np.empty(n_j), np.empty(n_j), np.empty(n_j), np.empty(n_j)
     sample_d2, sample_value = np.empty(n_j), np.empty(n_j)
@@ -161,14 +162,12 @@ def cpa_and_hazard(nodes: Array, basis: Array, first: NDArray[np.int64], step_s:
     bound_bits = bound.view(np.int64)  # bounds ≥ 0: their bit patterns order as the values do (minima vectorise)
     visit = np.empty(n_intervals + 2, dtype=np.int64)
     for k in range(n_cand):
-        m = k % _BLOCK
-        if m == 0:  # the next _BLOCK candidates' nodes: one cache line (and page) of each row × node of ``nodes``
-            for q in range(4):
+        if k % _BLOCK == 0:  # the next _BLOCK candidates' nodes: one cache line (and page) of each row × node of
+            for q in range(4):  # ``nodes`` (the last candidate repeated past the end)
                 for c in range(n_nodes):
-                    for b in range(min(_BLOCK, n_cand - k)):
-                        block[q, c, b] = nodes[q, c, k + b]
-        for c in range(n_nodes):  # this candidate's nodes, contiguous
-            own[0, c], own[1, c], own[2, c], own[3, c] = block[0, c, m], block[1, c, m], block[2, c, m], block[3, c, m]
+                    for b in range(_BLOCK):
+                        block[b, q, c] = nodes[q, c, min(k + b, n_cand - 1)]
+        own = block[k % _BLOCK]
         _own_boxes(own, step_s, own_box)
         done[:] = False
         for i in range(n_targets):
@@ -274,9 +273,17 @@ def cpa_and_hazard(nodes: Array, basis: Array, first: NDArray[np.int64], step_s:
                     value = k_coll * max(w2, floor2) * (_power(ratio, half_q)
                                                         / _power(time_s[last] + t_tail, p_exponent))
                     out[5, k, i], out[6, k, i] = value, time_s[last] + t_tail
-            # passing geometry at the CPA
-            heading = np.arctan2(ve_c, vn_c) if np.hypot(vn_c, ve_c) > 0.1 else own_course_rad
-            side[k, i] = 1 if wrap_kernel(np.arctan2(rel_e, rel_n) - heading) >= 0.0 else -1
+            # passing geometry at the CPA; the side is the sign of the bearing's angle from the heading, which is that
+            # of its sine (the cross product) wherever that is clearly not 0 (the angles are exact to ~1e-15)
+            speed2 = vn_c * vn_c + ve_c * ve_c
+            moving = speed2 > 0.0100001 or (not speed2 < 0.0099999 and np.hypot(vn_c, ve_c) > 0.1)
+            h_n, h_e = (vn_c, ve_c) if moving else (own_cos, own_sin)
+            cross, rel2 = h_n * rel_e - h_e * rel_n, rel_n * rel_n + rel_e * rel_e
+            if rel2 > 1e-100 and cross * cross > 1e-20 * (rel2 * (h_n * h_n + h_e * h_e)):
+                side[k, i] = 1 if cross > 0.0 else -1
+            else:
+                heading = np.arctan2(ve_c, vn_c) if moving else own_course_rad
+                side[k, i] = 1 if wrap_kernel(np.arctan2(rel_e, rel_n) - heading) >= 0.0 else -1
             ahead[k, i] = (-rel_n * t_cos[i] - rel_e * t_sin[i]) > 1e-6
             out[2, k, i] = wrap_kernel(np.arctan2(-rel_e, -rel_n) - targets_course_rad[i])
             if top > 0.0:
