@@ -279,7 +279,7 @@ def test_the_side_on_and_beside_the_heading_line_and_at_the_moving_speed_is_the_
     time_s = np.arange(n_samples + 1) * sample
     speeds = [5.0, 0.1, math.nextafter(0.1, 0.0), math.nextafter(0.1, 1.0), 0.0999999, 0.1000001, 0.09, 0.0]
     nodes = np.zeros((4, n_nodes + 1, len(speeds) + 3))
-    for k, speed in enumerate(speeds + [5.0, 3.0, 0.05]):
+    for k, speed in enumerate([*speeds, 5.0, 3.0, 0.05]):
         course = 0.0 if k < len(speeds) else 0.7 * k
         vn, ve = speed * math.cos(course), speed * math.sin(course)
         t = np.arange(n_nodes + 1) * step

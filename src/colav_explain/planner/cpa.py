@@ -90,13 +90,12 @@ def _target_boxes(targets_north_m: Array, targets_east_m: Array, first: NDArray[
 
 
 @njit(cache=True, error_model="numpy", inline="always")
-def _hazard_run(tn: Array, te: Array, own_n: Array, own_e: Array, own_vn: Array, own_ve: Array, time_power: Array,
-                lo: int, hi: int, tvn: float, tve: float, safe2: float, floor2: float, k_coll: float, half_q: float,
-                sample_d2: Array, sample_value: Array) -> None:
-    """Each sample's d² and C·R (0 beyond d_safe,i and at the first sample) from ``lo`` to ``hi``, without a branch.
-
-    One loop LLVM vectorises; inlined, so that a constant ``half_q`` (the square) takes ``_power``'s branches out.
-    """
+def _hazard_loop(tn: Array, te: Array, own: tuple[Array, Array, Array, Array], time_power: Array, lo: int, hi: int,
+                 pair: tuple[float, float, float, float, float], half_q: float,
+                 sample_d2: Array, sample_value: Array) -> None:
+    """Each sample's d² and C·R (0 beyond d_safe,i) from ``lo`` to ``hi``: one loop without a branch, vectorised."""
+    own_n, own_e, own_vn, own_ve = own
+    tvn, tve, safe2, floor2, k_coll = pair
     for j in range(np.uint64(lo), np.uint64(hi)):
         dn, de = tn[j] - own_n[j], te[j] - own_e[j]
         d2 = dn * dn + de * de
@@ -105,6 +104,25 @@ def _hazard_run(tn: Array, te: Array, own_n: Array, own_e: Array, own_vn: Array,
         rel2 = max(rvn * rvn + rve * rve, floor2)
         value = k_coll * rel2 * (_power(ratio, half_q) / time_power[j])
         sample_d2[j], sample_value[j] = d2, (value if d2 <= safe2 else 0.0)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def _hazard_run(tn: Array, te: Array, own: tuple[Array, Array, Array, Array], time_power: Array, lo: int, hi: int,
+                pair: tuple[float, float, float, float, float], half_q: float,
+                sample_d2: Array, sample_value: Array) -> None:
+    """``_hazard_loop`` (and C·R 0 at the first sample), with ``_power``'s shortcuts taken out of the loop.
+
+    Inlined with a constant exponent, the loop has no pow, which LLVM would otherwise evaluate at every sample (it
+    speculates the call to vectorise the branches); other exponents evaluate pow at every sample of the run.
+    """
+    if half_q == 2.0:  # the default q = 4
+        _hazard_loop(tn, te, own, time_power, lo, hi, pair, 2.0, sample_d2, sample_value)
+    elif half_q == 1.0:
+        _hazard_loop(tn, te, own, time_power, lo, hi, pair, 1.0, sample_d2, sample_value)
+    elif half_q == 0.5:
+        _hazard_loop(tn, te, own, time_power, lo, hi, pair, 0.5, sample_d2, sample_value)
+    else:
+        _hazard_loop(tn, te, own, time_power, lo, hi, pair, half_q, sample_d2, sample_value)
     if lo == 0:
         sample_value[0] = 0.0
 
@@ -173,18 +191,17 @@ def cpa_and_hazard(nodes: Array, basis: Array, first: NDArray[np.int64], step_s:
         for i in range(n_targets):
             tvn, tve = targets_vn_mps[i], targets_ve_mps[i]
             tn, te = targets_north_m[i], targets_east_m[i]
-            least = np.int64(0x7FF0000000000000)  # the bits of inf
+            least = np.int64(0x7FFFFFFFFFFFFFFF)
             for a in range(n_intervals):
                 gap_n = max(max(target_box[i, 0, a] - own_box[1, a], own_box[0, a] - target_box[i, 1, a]), 0.0)
                 gap_e = max(max(target_box[i, 2, a] - own_box[3, a], own_box[2, a] - target_box[i, 3, a]), 0.0)
                 bound[a] = 0.0 if beyond[a] else (gap_n * gap_n + gap_e * gap_e) * _BOUND_SHRINK
                 least = min(least, bound_bits[a])
-            start = n_intervals
-            for a in range(n_intervals):
+            start = n_intervals - 1
+            for a in range(n_intervals):  # the first of least bound
                 start = min(start, a if bound_bits[a] == least else n_intervals)
-            start = min(start, last_a)  # (every bound inf or not a number: any interval)
             safe2 = safe_distance_m[i] * safe_distance_m[i]
-            best_d2, best_j, top, top_j = np.inf, n_j, 0.0, 0
+            best_d2, best_j, top, top_j = np.inf, np.int64(n_j), 0.0, np.int64(0)
             # the intervals are visited in two rounds, each a list made without branches. When the target counts and
             # the least bound is within d_safe,i (the hazard): first every interval whose bound is within d_safe,i,
             # in runs of consecutive ones, every sample's d² and C·R (0 beyond d_safe,i) in one loop LLVM vectorises,
@@ -229,12 +246,8 @@ def cpa_and_hazard(nodes: Array, basis: Array, first: NDArray[np.int64], step_s:
                     while q < n_search and visit[q] == visit[q - 1] + 1:
                         q += 1
                     lo, hi = first[visit[p]], first[visit[q - 1] + 1]
-                    if half_q == 2.0:  # the default q = 4: a square, no pow in the loop (LLVM would speculate it)
-                        _hazard_run(tn, te, own_n, own_e, own_vn, own_ve, time_power, lo, hi, tvn, tve, safe2,
-                                    floor2, k_coll, 2.0, sample_d2, sample_value)
-                    else:
-                        _hazard_run(tn, te, own_n, own_e, own_vn, own_ve, time_power, lo, hi, tvn, tve, safe2,
-                                    floor2, k_coll, half_q, sample_d2, sample_value)
+                    _hazard_run(tn, te, (own_n, own_e, own_vn, own_ve), time_power, lo, hi,
+                                (tvn, tve, safe2, floor2, k_coll), half_q, sample_d2, sample_value)
                     for j in range(np.uint64(lo), np.uint64(hi)):
                         if sample_d2[j] < best_d2:
                             best_d2, best_j = sample_d2[j], np.int64(j)
@@ -251,7 +264,7 @@ def cpa_and_hazard(nodes: Array, basis: Array, first: NDArray[np.int64], step_s:
                         if d2 < best_d2 or (d2 == best_d2 and np.int64(j) < best_j):
                             best_d2, best_j = d2, np.int64(j)
             if best_j == n_j:  # no sample compares (not a number; every interval was searched): the first
-                best_j = 0
+                best_j = np.int64(0)
             # the CPA, the tail and the passing geometry
             vn_c, ve_c = own_vn[best_j], own_ve[best_j]
             out[0, k, i], out[1, k, i] = np.sqrt(best_d2), time_s[best_j]
