@@ -21,6 +21,7 @@ from numpy.typing import NDArray
 from colav_explain.planner import cost as costs
 from colav_explain.planner import encounter as enc
 from colav_explain.planner.cost import Measures
+from colav_explain.planner.cpa import ASPECT_RAD, CPA_M, HAZARD, HAZARD_TIME_S, TAIL_HAZARD, TAIL_TIME_S
 from colav_explain.planner.encounter import Encounter
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.prediction import OwnPrediction, predict_own, predict_targets
@@ -230,9 +231,9 @@ play, or passed before and not assessed again; kept through an inactive plan).""
 HELD_SITUATION, HELD_STAGE, WAS_PASSED, WAS_IN_PLAY = range(4)
 """Rows of the memory block (:func:`_memory_rows`): the situation code held for each target (−1: none), its Rule 17
 stage held, and 1 for a target passed after being in play, or in play, at the last plan."""
-ANSWERED, HAZARD_ONLY, STAYS_IN_PLAY = range(3)
-"""Rows of the decision's flags (:func:`_decide_kernel`): the targets that hold the maneuver (assessed or a hazard,
-the tail beyond the horizon included); hazard-only; in play in the memory out (assessed or hazard-only)."""
+HAZARD_ONLY, STAYS_IN_PLAY = range(2)
+"""Rows of the decision's flags (:func:`_decide_kernel`): hazard-only; in play in the memory out (assessed or
+hazard-only)."""
 
 
 @lru_cache(maxsize=64)
@@ -252,15 +253,15 @@ def _memory_rows(memory: PlannerMemory, ids: tuple[str, ...]) -> NDArray[np.int6
                              dtype=np.int64).reshape(4, len(ids)), np.int64)
 
 
-_PACKED: dict[int, tuple[SbmpcParams, tuple[float, ...], tuple[float, ...]]] = {}
+_PACKED: dict[int, tuple[SbmpcParams, Array, Array]] = {}
 """:func:`_packed`'s results by the identity of the parameters they were packed from (each entry keeps its parameters
 alive, so that their id is not reused while it is there; hashing the 36 fields cost more than the packing saves)."""
 
 
-def _packed(params: SbmpcParams) -> tuple[tuple[float, ...], tuple[float, ...]]:
-    """The parameters of :func:`_assess_kernel` and of :func:`_decide_kernel`, as float tuples.
+def _packed(params: SbmpcParams) -> tuple[Array, Array]:
+    """The parameters of :func:`_assess_kernel` and of :func:`_decide_kernel`, as read-only float arrays.
 
-    Cached: a pure function of the frozen parameters (numba takes a tuple of floats cheaply).
+    Cached: a pure function of the frozen parameters (numba takes an array faster than a tuple of floats).
     """
     entry = _PACKED.get(id(params))
     if entry is None or entry[0] is not params:
@@ -273,7 +274,7 @@ def _packed(params: SbmpcParams) -> tuple[tuple[float, ...], tuple[float, ...]]:
                   p.side_deadband_rad, p.d_close_m, p.d_safe_m)
         if len(_PACKED) >= 64:
             _PACKED.clear()
-        entry = _PACKED[id(params)] = (params, tuple(float(v) for v in assess), tuple(float(v) for v in decide))
+        entry = _PACKED[id(params)] = (params, readonly(assess), readonly(decide))
     return entry[1], entry[2]
 
 
@@ -290,7 +291,7 @@ def _entry_time_s(range_m: float, cpa_m: float, tcpa_s: float, speed_mps: float,
 @njit(cache=True)
 def _assess_kernel(own: tuple[float, float, float, float, float, float, float, float], leg: int, legs: Array,
                    north_m: Array, east_m: Array, course_rad: Array, speed_mps: Array, length_m: Array,
-                   memory: NDArray[np.int64], limits: tuple[float, ...],
+                   memory: NDArray[np.int64], limits: Array,
                    reach: bool) -> tuple[NDArray[np.int64], Array, NDArray[np.bool_], float, int, bool]:
     """Classify every target, measure its distances and apply the planner memory: the rows of the three blocks.
 
@@ -396,7 +397,7 @@ def _assess_kernel(own: tuple[float, float, float, float, float, float, float, f
     return codes, values, flags, course_ref_rad, leg, may_act
 
 
-def _assess(observation: Observation, rows: NDArray[np.int64], limits: tuple[float, ...],
+def _assess(observation: Observation, rows: NDArray[np.int64], limits: Array,
             reach: bool = False) -> tuple[NDArray[np.int64], Array, NDArray[np.bool_], float, int, bool]:
     """:func:`_assess_kernel` for this observation and memory rows (one compiled call); the blocks made read-only.
 
@@ -494,63 +495,85 @@ def _judge_hazards(hazard: Array, hazard_time_s: Array, tail_hazard: Array, tail
 
 
 @njit(cache=True)
-def _decide_kernel(hazard: Array, hazard_time_s: Array, tail_hazard: Array, tail_time_s: Array, cpa_m: Array,
-                   side_at_cpa: NDArray[np.int64], crosses_ahead: NDArray[np.bool_], aspect_at_cpa_rad: Array,
-                   violation: NDArray[np.int64], transition: NDArray[np.int64], codes: NDArray[np.int64],
-                   values: Array, flags: NDArray[np.bool_], course_offsets_rad: Array,
-                   speed_factors: Array, maneuvering: NDArray[np.bool_], keep_index: int,
-                   last: tuple[float, float], recent: bool, weights: tuple[float, ...]
-                   ) -> tuple[bool, int, bool, NDArray[np.bool_], NDArray[np.int64], Array, NDArray[np.int64], Array]:
+def _answering(measured: Array, assessed: NDArray[np.bool_],
+               held_in_play: NDArray[np.bool_]) -> tuple[bool, NDArray[np.bool_]]:
+    """The targets that hold the maneuver, and whether some of them are not assessed (the rollout runs again).
+
+    Every target in play: assessed, held in play from the last plan, or inside d_safe,i within the horizon for some
+    candidate (a hazard > 0); once one is, also the targets seen only through the tail beyond the horizon (they are in
+    play at the next plan, and a maneuver that returned before them would be dropped then). Hazard-only targets
+    hold the maneuver until they are passed, as the assessed ones do. Reads only the columns of ``measured`` (the
+    values block of ``cost.measure``) of the targets not assessed: the answer does not depend on the others'.
+    """
+    hazard, tail_hazard = measured[HAZARD], measured[TAIL_HAZARD]
+    n_cand, n = hazard.shape
+    answered = assessed.copy()
+    tails = False
+    for i in range(n):
+        tails = tails or assessed[i]
+        if not assessed[i]:
+            answered[i] = held_in_play[i]
+            for k in range(n_cand):
+                answered[i] = answered[i] or hazard[k, i] > 0.0
+            tails = tails or answered[i]
+    again = False
+    for i in range(n):
+        if not assessed[i]:
+            if tails:
+                for k in range(n_cand):
+                    answered[i] = answered[i] or tail_hazard[k, i] > 0.0
+            again = again or answered[i]
+    return again, answered
+
+
+@njit(cache=True)
+def _decide_kernel(measured: Array, side_at_cpa: NDArray[np.int64], crosses_ahead: NDArray[np.bool_],
+                   measured_codes: NDArray[np.int64], codes: NDArray[np.int64], values: Array,
+                   flags: NDArray[np.bool_], course_offsets_rad: Array, speed_factors: Array,
+                   maneuvering: NDArray[np.bool_], keep_index: int, last_offset_rad: float, last_factor: float,
+                   recent: bool, weights: Array
+                   ) -> tuple[int, bool, NDArray[np.bool_], NDArray[np.int64], Array, NDArray[np.int64], Array]:
     """From the measures (``cost.measure``) to the choice, in one call (items 14–21 of docs/planner.md).
 
-    1. The targets that hold the maneuver (``ANSWERED``): every target in play, the ones seen only through the tail
-       beyond the horizon included (they are in play at the next plan, and a maneuver that returned before them
-       would be dropped then). Returns ``again`` when some of them are not assessed: hazard-only targets also hold
-       the maneuver until they are passed, so the caller rolls out again and calls this once more (then ignoring it).
-    2. The hazards the costs count (:func:`_judge_hazards`); when Rule 17(a)(i) turns out not to bind because keeping
+    The targets that hold the maneuver (:func:`_answering`) are known by now (the rollout ran with them).
+
+    1. The hazards the costs count (:func:`_judge_hazards`); when Rule 17(a)(i) turns out not to bind because keeping
        course and speed runs into another target's hazard (the own ship acts anyway), 17(a)(i) is lifted to none and
        the same predictions and CPAs are judged again (``cost._rules``: only the violations and transitions change).
-    3. Port turns towards hazard-only targets on a collision course (straight-line CPA inside the Rule 7 ring
+    2. Port turns towards hazard-only targets on a collision course (straight-line CPA inside the Rule 7 ring
        d_close,i that only the time window keeps from assessment; Rule 14(a), 17(c); ``cost._port_turns_against``),
        and no "switching sides" with an overtaker outside d_close,i (``cost._without_side_switches_far_astern``).
-    4. Active when a target is assessed or hazard-only or the last change is recent (``last`` are the memory's
-       offsets, ``recent`` that test); while a maneuver is in force, leaving it pays the switching cost, not at the
-       plan where a speed reduction is released (Rule 8(e): a target in play first passed and clear, the next action
-       chosen afresh). The seven terms (``cost._terms_kernel``) and the cheapest candidate (:func:`_choose`).
+    3. Active when a target is assessed or hazard-only or the last change is recent; while a maneuver is in force,
+       leaving it pays the switching cost, not at the plan where a speed reduction is released (Rule 8(e): a target
+       in play first passed and clear, the next action chosen afresh). The seven terms (``cost._terms_kernel``) and
+       the cheapest candidate (:func:`_choose`).
 
-    ``codes``, ``values``, ``flags`` are :func:`_assess_kernel`'s blocks, ``weights`` :func:`_packed`'s. Returns
-    ``again``, the chosen index, ``active``, the (3, n) flags ``ANSWERED`` … ``STAYS_IN_PLAY``, the (n,) costed Rule
-    17 stages, the (2, k, n) counted hazards and their times, the (2, k, n) violation and transition codes and the
+    ``measured``, ``side_at_cpa``, ``crosses_ahead``, ``measured_codes`` are ``cost.measure``'s blocks; ``codes``,
+    ``values``, ``flags`` :func:`_assess_kernel`'s, ``weights`` :func:`_packed`'s; ``last_offset_rad``,
+    ``last_factor`` the memory's offsets and ``recent`` whether they changed within ``hold_s``. Returns
+    the chosen index, ``active``, the (2, n) flags ``HAZARD_ONLY``, ``STAYS_IN_PLAY``, the (n,) costed Rule 17
+    stages, the (2, k, n) counted hazards and their times, the (2, k, n) violation and transition codes and the
     (8, k) terms and total.
     """
     kappa, kappa_against, kappa_tc, k_p, k_chi_starboard, k_chi_port, k_dp, k_dchi_starboard, k_dchi_port, \
         min_alteration_rad, switch_cost, recent_switch_cost, band, d_close_m, d_safe_m = weights
-    n_cand, n = hazard.shape
+    hazard, hazard_time_s, tail_hazard, tail_time_s = (measured[HAZARD], measured[HAZARD_TIME_S],
+                                                       measured[TAIL_HAZARD], measured[TAIL_TIME_S])
+    n = hazard.shape[1]
     situation, stage, assessed, held_in_play = codes[SITUATION], codes[STAGE], flags[ASSESSED], flags[HELD_IN_PLAY]
-    out = np.zeros((3, n), dtype=np.bool_)
-    hazards = held_in_play.copy()
-    for i in range(n):
-        for k in range(n_cand):
-            hazards[i] = hazards[i] or hazard[k, i] > 0.0
-    if (assessed | hazards).any():
-        for i in range(n):
-            for k in range(n_cand):
-                hazards[i] = hazards[i] or tail_hazard[k, i] > 0.0
-    out[ANSWERED] = assessed | hazards
-    again = (hazards & ~assessed).any()
+    out = np.zeros((2, n), dtype=np.bool_)
     # once the planner acts, it weighs every target's whole passing, the tail included
     in_play = assessed | held_in_play
     cost_stage = codes[COST_STAGE].copy()
     keeping = cost_stage == enc.STAND_ON_KEEP  # none when the own ship acts anyway
     judged, counted = _judge_hazards(hazard, hazard_time_s, tail_hazard, tail_time_s, in_play, keeping, keep_index)
-    rules = np.empty((2, n_cand, n), dtype=np.int64)
-    rules[0], rules[1] = violation, transition
+    rules = measured_codes.copy()
     if keeping.any() and (counted[1] & ~keeping).any():
         for i in range(n):
             cost_stage[i] = enc.STAND_ON_NONE if stage[i] == enc.STAND_ON_KEEP else stage[i]
-        rules = costs._rules(cpa_m, side_at_cpa, crosses_ahead, aspect_at_cpa_rad, situation,
-                             values[RELATIVE_BEARING], values[ASPECT], assessed, cost_stage, values[CONTACT],
-                             course_offsets_rad, maneuvering, band)
+        costs._rules(measured[CPA_M], side_at_cpa, crosses_ahead, measured[ASPECT_RAD], situation,
+                     values[RELATIVE_BEARING], values[ASPECT], assessed, cost_stage, values[CONTACT],
+                     course_offsets_rad, maneuvering, band, np.ones(n, dtype=np.bool_), rules)
         judged, counted = _judge_hazards(hazard, hazard_time_s, tail_hazard, tail_time_s, in_play,
                                          cost_stage == enc.STAND_ON_KEEP, keep_index)
     out[HAZARD_ONLY] = ~assessed & counted[0]
@@ -564,7 +587,8 @@ def _decide_kernel(hazard: Array, hazard_time_s: Array, tail_hazard: Array, tail
         costs._port_turns_against(rules[0], on_course, situation, values[RELATIVE_BEARING], course_offsets_rad)
     costs._without_side_switches_far_astern(rules[1], far, situation)
     active = assessed.any() or any_hazard_only or recent
-    last_offset_rad, last_factor = last if active else (0.0, 1.0)
+    if not active:
+        last_offset_rad, last_factor = 0.0, 1.0
     in_force = active and (last_offset_rad != 0.0 or last_factor != 1.0 or recent)
     released = last_factor < 1.0 and flags[RELEASING].any()
     switch = recent_switch_cost if recent else (0.0 if released else switch_cost)
@@ -573,7 +597,7 @@ def _decide_kernel(hazard: Array, hazard_time_s: Array, tail_hazard: Array, tail
                                 kappa_tc, k_p, k_chi_starboard, k_chi_port, k_dp, k_dchi_starboard, k_dchi_port,
                                 min_alteration_rad, switch_cost)
     out[STAYS_IN_PLAY] = assessed | out[HAZARD_ONLY]
-    return again, _choose(terms[7], course_offsets_rad, speed_factors), active, out, cost_stage, judged, rules, terms
+    return _choose(terms[7], course_offsets_rad, speed_factors), active, out, cost_stage, judged, rules, terms
 
 
 def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -> PlanResult:
@@ -594,26 +618,31 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
                           values[CPA], values[TCPA])
     assessed, cost_stage, everyone = flags[ASSESSED], codes[COST_STAGE], _all(tg.count)
     recent = _recent_change(observation, memory, params)
-    last = (float(memory.course_offset_rad), float(memory.speed_factor))
 
-    answered, earlier = assessed, None
-    while True:
-        # the offset is held until the answered targets are passed along each candidate's prediction
-        pred = predict_own(own.north_m, own.east_m, own.course_rad, own.speed_mps, leg, own.route, own.model,
-                           offsets, factors, tg.north_m, tg.east_m, vn, ve, safe, params, answered, earlier)
-        if earlier is None:
-            tn, te = costs.frozen(*predict_targets(tg.north_m, tg.east_m, vn, ve, pred.time_s))
-        m = costs.measure(pred, tn, te, vn, ve, tg.course_rad, safe, contact, everyone, encounter, own.course_rad,
-                          offsets, params, assessed, cost_stage, maneuvering, own.route.speed_mps)
-        decision = _decide_kernel(m.hazard, m.hazard_time_s, m.tail_hazard, m.tail_hazard_time_s, m.cpa_m,
-                                  m.side_at_cpa, m.crosses_ahead, m.aspect_at_cpa_rad, m.violation, m.transition,
-                                  codes, values, flags, offsets, factors, maneuvering, keep, last, recent,
-                                  weights)
-        if earlier is not None or not decision[0]:
-            break
-        # hazard-only targets also hold the maneuver until they are passed: the rollout again, with them
-        answered, earlier = decision[3][ANSWERED], pred
-    _, chosen, active, out, costed_stage, judged, rules, terms = decision
+    # the offset is held until the answered targets are passed along each candidate's prediction
+    pred = predict_own(own.north_m, own.east_m, own.course_rad, own.speed_mps, leg, own.route, own.model, offsets,
+                       factors, tg.north_m, tg.east_m, vn, ve, safe, params, assessed)
+    tn, te = costs.frozen(*predict_targets(tg.north_m, tg.east_m, vn, ve, pred.time_s))
+    blocks = costs.measure_blocks(offsets.shape[0], tg.count)
+    inputs = (tn, te, vn, ve, tg.course_rad, safe, contact, everyone, encounter, own.course_rad, offsets, params,
+              assessed, cost_stage, maneuvering, own.route.speed_mps)
+    n_assessed = int(np.count_nonzero(assessed))  # cheaper than a numpy reduction
+    rest = everyone if tg.count else None
+    if n_assessed < tg.count:
+        # hazard-only targets also hold the maneuver until they are passed: their columns first, then either the
+        # rollout again with them and every column, or the assessed targets' columns of this rollout
+        costs.measure(blocks, ~assessed, pred, *inputs)
+        again, answered = _answering(blocks[0], assessed, flags[HELD_IN_PLAY])
+        if again:
+            pred = predict_own(own.north_m, own.east_m, own.course_rad, own.speed_mps, leg, own.route, own.model,
+                               offsets, factors, tg.north_m, tg.east_m, vn, ve, safe, params, answered, pred)
+        else:
+            rest = assessed if n_assessed else None
+    if rest is not None:
+        costs.measure(blocks, rest, pred, *inputs)
+    chosen, active, out, costed_stage, judged, rules, terms = _decide_kernel(
+        *blocks, codes, values, flags, offsets, factors, maneuvering, keep, float(memory.course_offset_rad),
+        float(memory.speed_factor), recent, weights)
     costs.frozen(out, costed_stage, judged, rules, terms)
     memory_in = memory if active else NOMINAL_MEMORY
     ids, (situations, stages) = tg.ids, codes[:COST_STAGE].tolist()
@@ -634,5 +663,5 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
         speed_ref_mps=own.route.speed_mps, course_offsets_rad=offsets, speed_factors=factors,
         costs={name: terms[k] for k, name in enumerate(costs.COST_NAMES)}, total_cost=terms[7], chosen_index=chosen,
         nominal_index=nominal, encounter=encounter, safe_distance_m=safe,
-        measures=m.judged(judged[0], judged[1], rules[0], rules[1]), prediction=pred, targets_north_m=tn,
+        measures=costs.measures(blocks, judged, rules), prediction=pred, targets_north_m=tn,
         targets_east_m=te, memory_in=memory_in, memory_out=memory_out)
