@@ -56,10 +56,15 @@ def pytest_sessionstart(session: pytest.Session) -> None:
     if hasattr(config, "workerinput") or not getattr(config.option, "numprocesses", None):
         return
     from colav_explain.batch.outcome import warm_up
+    from colav_explain.bench import bench_observation
     from colav_explain.explain.api import explain_run
+    from colav_explain.planner.params import SbmpcParams
+    from colav_explain.planner.sbmpc import NOMINAL_MEMORY, plan
 
     warm_up()
     explain_run(run_scenario(library.load("trial-4-crossing-give-way-and-stand-on")), 0.0)
+    # hazard-only targets: the per-column measure, `_answering` and the restarted second rollout
+    plan(bench_observation(10), NOMINAL_MEMORY, SbmpcParams())
 
 
 @pytest.fixture(scope="session")
