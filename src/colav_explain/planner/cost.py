@@ -26,6 +26,7 @@ SB-MPC takes max_i max_t of (C R + κ μ + κ_TC τ) instead; see ``docs/planner
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 from numba import njit
@@ -42,6 +43,7 @@ from colav_explain.planner.cpa import (
 )
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.prediction import OwnPrediction
+from colav_explain.sim.state import kernel_array
 
 Array = NDArray[np.float64]
 
@@ -162,10 +164,6 @@ def _rules(cpa: Array, side: NDArray[np.int64], crosses_ahead: NDArray[np.bool_]
             transition[k, i] = t
 
 
-def _f64(a: Array) -> Array:
-    return np.ascontiguousarray(a, dtype=np.float64)
-
-
 MeasureBlocks = tuple[Array, NDArray[np.int64], NDArray[np.bool_], NDArray[np.int64]]
 """The blocks :func:`measure` fills: (7, k, i) values (rows ``cpa.CPA_M`` …), (k, i) side and ahead, (2, k, i) the
 violation and transition codes."""
@@ -220,13 +218,15 @@ def measure(blocks: MeasureBlocks, columns: NDArray[np.bool_], pred: OwnPredicti
     """
     # CPA along each prediction, passing geometry at CPA and hazard C R of the relevant targets (planner.cpa), then
     # the rules: one compiled call
+    f64, i64, flag = kernel_array, partial(kernel_array, dtype=np.int64), partial(kernel_array, dtype=np.bool_)
     _measure_kernel(
-        pred.nodes, pred.basis, pred.first_sample, pred.step_s, pred.time_s, targets_north_m,
-        targets_east_m, targets_vn_mps, targets_ve_mps, _f64(targets_course_rad), float(own_course_rad),
-        safe_distance_m, relevant, params.k_coll, params.p_exponent, params.q_exponent, float(speed_ref_mps),
-        params.horizon_s, encounter.situation, encounter.relative_bearing_rad, encounter.aspect_rad, assessed,
-        stand_on_stage, _f64(contact_m), _f64(course_offsets_rad), maneuvering, float(params.side_deadband_rad),
-        columns, *blocks)
+        f64(pred.nodes), f64(pred.basis), i64(pred.first_sample), float(pred.step_s), f64(pred.time_s),
+        f64(targets_north_m), f64(targets_east_m), f64(targets_vn_mps), f64(targets_ve_mps), f64(targets_course_rad),
+        float(own_course_rad), f64(safe_distance_m), flag(relevant), float(params.k_coll), float(params.p_exponent),
+        float(params.q_exponent), float(speed_ref_mps), float(params.horizon_s), i64(encounter.situation),
+        f64(encounter.relative_bearing_rad), f64(encounter.aspect_rad), flag(assessed), i64(stand_on_stage),
+        f64(contact_m), f64(course_offsets_rad), flag(maneuvering), float(params.side_deadband_rad), flag(columns),
+        *blocks)
 
 
 def measures(blocks: MeasureBlocks, judged: Array, codes: NDArray[np.int64]) -> Measures:
@@ -366,7 +366,8 @@ def violation_weights(m: Measures, situation: NDArray[np.int64], params: SbmpcPa
     the two ships instead of opening them; κ for any other (crossing ahead, a port turn in a give-way crossing,
     manoeuvring at 17(a)(i), standing on into a collision, which the collision term weighs anyway).
     """
-    return _weights_kernel(m.violation, situation, params.kappa, params.kappa_against)
+    return _weights_kernel(kernel_array(m.violation, np.int64), kernel_array(situation, np.int64), float(params.kappa),
+                           float(params.kappa_against))
 
 
 @njit(cache=True)
@@ -429,7 +430,8 @@ def cost_terms(m: Measures, situation: NDArray[np.int64], course_offsets_rad: Ar
     The total is the sum of the seven in ``COST_NAMES`` order.
     """
     out, = frozen(_terms_kernel(
-        m.hazard, m.violation, m.transition, situation, _f64(course_offsets_rad), _f64(speed_factors),
+        kernel_array(m.hazard), kernel_array(m.violation, np.int64), kernel_array(m.transition, np.int64),
+        kernel_array(situation, np.int64), kernel_array(course_offsets_rad), kernel_array(speed_factors),
         float(last_course_offset_rad), float(last_speed_factor), float(switch_cost), params.kappa,
         params.kappa_against, params.kappa_tc, params.k_p, params.k_chi_starboard, params.k_chi_port, params.k_dp,
         params.k_dchi_starboard, params.k_dchi_port, params.min_alteration_rad, params.switch_cost))

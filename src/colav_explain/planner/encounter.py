@@ -21,6 +21,7 @@ from numba import njit
 from numpy.typing import NDArray
 
 from colav_explain.planner.params import SbmpcParams
+from colav_explain.sim.state import kernel_array
 from colav_explain.sim.vessel_models import wrap_kernel
 
 SITUATIONS = ("none", "head-on", "overtaking", "overtaken", "crossing-give-way", "crossing-stand-on")
@@ -101,7 +102,7 @@ def classify(own_north_m: float, own_east_m: float, own_course_rad: float, own_s
              speed_mps: NDArray[np.float64], params: SbmpcParams) -> Encounter:
     """Classify every target's COLREG situation as seen from the own ship (one compiled pass)."""
     def f64(a: NDArray[np.float64]) -> NDArray[np.float64]:
-        return np.ascontiguousarray(a, dtype=np.float64).reshape(-1)
+        return kernel_array(a).reshape(-1)
 
     situation, geometry = _classify_kernel(float(own_north_m), float(own_east_m), float(own_course_rad),
                                            float(own_speed_mps), f64(north_m), f64(east_m), f64(course_rad),

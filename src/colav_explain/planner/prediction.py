@@ -35,6 +35,7 @@ from colav_explain.sim.guidance import (
     los_course_kernel,
     los_direction_from_cross,
 )
+from colav_explain.sim.state import kernel_array
 from colav_explain.sim.vessel_models import VesselModel, model_constants, rk4_turning, small_turns, wrap_free
 
 Array = NDArray[np.float64]
@@ -108,6 +109,8 @@ class OwnPrediction:
         """Restore the fields of :meth:`__getstate__`; the samples are made again on first use."""
         names = ("time_s", "nodes", "basis", "first_sample", "step_s", "return_time_s", "answered", "release_state")
         for name, value in zip(names, state, strict=True):
+            if isinstance(value, np.ndarray):
+                value.setflags(write=False)  # unpickled arrays are fresh and writable; the fields are read-only
             object.__setattr__(self, name, value)
         object.__setattr__(self, "_samples", None)
 
@@ -425,16 +428,15 @@ def predict_own(north_m: float, east_m: float, course_rad: float, speed_mps: flo
     """
     h = params.prediction_step_s
     time_s, basis, first, n_nodes = _sampling(float(h), float(params.sample_step_s), int(params.n_samples))
-    answered = np.ones(len(targets_north_m), dtype=np.bool_) if answered is None else \
-        np.ascontiguousarray(answered, dtype=np.bool_)
-    def f64(a: Array) -> Array:
-        return np.ascontiguousarray(a, dtype=np.float64)
-
-    shared = (*route.kernel_args(), float(route.speed_mps), model_constants(model), f64(course_offsets_rad),
-              f64(speed_factors), f64(targets_north_m), f64(targets_east_m), f64(targets_vn_mps), f64(targets_ve_mps),
-              f64(safe_distance_m), answered, float(h))
+    answered = kernel_array(np.ones(len(targets_north_m), dtype=np.bool_) if answered is None else answered, np.bool_)
+    legs, lookahead_m, acceptance_m = route.kernel_args()
+    shared = (kernel_array(legs), lookahead_m, acceptance_m, float(route.speed_mps), model_constants(model),
+              kernel_array(course_offsets_rad), kernel_array(speed_factors), kernel_array(targets_north_m),
+              kernel_array(targets_east_m), kernel_array(targets_vn_mps), kernel_array(targets_ve_mps),
+              kernel_array(safe_distance_m), answered, float(h))
     if earlier is not None and earlier.answered.any() and not (earlier.answered & ~answered).any():
-        nodes, release = _nodes_again(earlier.nodes, earlier.return_time_s, earlier.release_state, *shared)
+        nodes, release = _nodes_again(kernel_array(earlier.nodes), kernel_array(earlier.return_time_s),
+                                      kernel_array(earlier.release_state), *shared)
     else:
         nodes, release = _nodes(
             float(north_m), float(east_m), float(course_rad), float(speed_mps), int(leg), n_nodes, *shared)

@@ -26,7 +26,7 @@ from colav_explain.planner.encounter import Encounter
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.prediction import OwnPrediction, predict_own, predict_targets
 from colav_explain.sim.guidance import guide_kernel
-from colav_explain.sim.state import Observation, readonly
+from colav_explain.sim.state import Observation, kernel_array, readonly
 
 Array = NDArray[np.float64]
 
@@ -412,14 +412,11 @@ def _assess(observation: Observation, rows: NDArray[np.int64], limits: Array,
     codes, values, flags, course_ref_rad, leg, may_act = _assess_kernel(
         (float(own.north_m), float(own.east_m), float(own.course_rad), float(own.speed_mps),
          float(own.model.length_m), float(route.speed_mps), float(route.lookahead_m),
-         float(route.acceptance_radius_m)), int(own.leg_index), route.legs, _f64(tg.north_m), _f64(tg.east_m),
-        _f64(tg.course_rad), _f64(tg.speed_mps), _f64(tg.length_m), rows, limits, reach)
+         float(route.acceptance_radius_m)), int(own.leg_index), kernel_array(route.legs), kernel_array(tg.north_m),
+        kernel_array(tg.east_m), kernel_array(tg.course_rad), kernel_array(tg.speed_mps), kernel_array(tg.length_m),
+        kernel_array(rows, np.int64), limits, reach)
     costs.frozen(codes, values, flags)
     return codes, values, flags, course_ref_rad, leg, may_act
-
-
-def _f64(a: Array) -> Array:
-    return np.ascontiguousarray(a, dtype=np.float64)
 
 
 def _recent_change(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -> bool:
@@ -622,7 +619,7 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     # the offset is held until the answered targets are passed along each candidate's prediction
     pred = predict_own(own.north_m, own.east_m, own.course_rad, own.speed_mps, leg, own.route, own.model, offsets,
                        factors, tg.north_m, tg.east_m, vn, ve, safe, params, assessed)
-    tn, te = costs.frozen(*predict_targets(tg.north_m, tg.east_m, vn, ve, pred.time_s))
+    tn, te = costs.frozen(*predict_targets(kernel_array(tg.north_m), kernel_array(tg.east_m), vn, ve, pred.time_s))
     blocks = costs.measure_blocks(offsets.shape[0], tg.count)
     inputs = (tn, te, vn, ve, tg.course_rad, safe, contact, everyone, encounter, own.course_rad, offsets, params,
               assessed, cost_stage, maneuvering, own.route.speed_mps)

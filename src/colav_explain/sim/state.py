@@ -5,7 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import DTypeLike, NDArray
 
 from colav_explain.geometry import velocity
 from colav_explain.sim.guidance import RouteGeometry
@@ -18,6 +18,21 @@ def readonly(values: object, dtype: type = float) -> NDArray:
     """A read-only numpy copy of ``values``."""
     out: NDArray = np.array(values, dtype=dtype)
     out.setflags(write=False)
+    return out
+
+
+def kernel_array(values: object, dtype: DTypeLike = np.float64) -> NDArray:
+    """``values`` as the one array type the compiled kernels take: read-only, C-contiguous, ``dtype``, at least 1-D.
+
+    ``values`` itself when it is such an array already, else a read-only view of it (or of its converted copy); it is
+    never modified. numba compiles a kernel once per combination of argument types, and a writable array is another
+    type than a read-only one (as is another dtype or layout): every call from Python passes its arrays through
+    this, so that each kernel is compiled once (the rollout takes about a minute) and cached once.
+    """
+    out: NDArray = np.ascontiguousarray(values, dtype=dtype)
+    if out.flags.writeable:
+        out = out.view()
+        out.flags.writeable = False
     return out
 
 
