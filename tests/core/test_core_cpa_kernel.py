@@ -9,11 +9,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from cpa_call import cpa_kernel
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from colav_explain.geometry import cpa_tcpa
-from colav_explain.planner.cpa import ASPECT_RAD, CPA_M, HAZARD, HAZARD_TIME_S, TCPA_S, cpa_and_hazard
+from colav_explain.planner.cpa import ASPECT_RAD, CPA_M, HAZARD, HAZARD_TIME_S, TCPA_S
 from colav_explain.planner.prediction import _hermite_basis, hermite_samples
 
 coord = st.floats(-1500.0, 1500.0, allow_nan=False, allow_infinity=False)
@@ -37,7 +38,7 @@ def straight_nodes(own):
 
 
 def kernel(nodes, *args):
-    return cpa_and_hazard(nodes, BASIS, FIRST, STEP_S, TIME, *args)
+    return cpa_kernel(nodes, BASIS, FIRST, STEP_S, TIME, *args)
 
 
 def python_hazard(own_n, own_e, own_vn, own_ve, tn, te, tvn, tve, safe_m):

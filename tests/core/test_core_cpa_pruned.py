@@ -15,10 +15,11 @@ import math
 import pickle
 
 import numpy as np
+from cpa_call import cpa_kernel
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from colav_explain.planner.cpa import _own_boxes, _target_boxes, cpa_and_hazard
+from colav_explain.planner.cpa import _own_boxes, _target_boxes
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.prediction import _hermite_basis, hermite_samples, node_count, predict_own
 
@@ -168,7 +169,7 @@ def test_pruned_kernel_is_the_brute_force_over_every_sample_bit_for_bit(case, ex
     step, nodes, basis, first, time_s, samples, tn, te, tvn, tve, course, safe, counted = case
     p, q = exponents
     args = (tn, te, tvn, tve, course, 0.3, safe, counted, 0.5, p, q, floor, tail_s)
-    got = cpa_and_hazard(nodes, basis, first, step, time_s, *args)
+    got = cpa_kernel(nodes, basis, first, step, time_s, *args)
     assert_same(got, brute_force(samples, time_s, *args))
 
 
@@ -185,7 +186,7 @@ def test_a_tie_across_two_intervals_takes_the_first_sample():
     tn[0, 6:], te[0, 6:] = 50.0 - 1e-9, 40.0
     args = (tn, te, np.zeros(1), np.zeros(1), np.zeros(1), 0.0, np.array([100.0]), np.array([True]), 0.5, 0.5,
             4.0, 0.0, 0.0)
-    got = cpa_and_hazard(nodes, basis, first, step, time_s, *args)
+    got = cpa_kernel(nodes, basis, first, step, time_s, *args)
     assert_same(got, brute_force(hermite_samples(nodes, basis, first), time_s, *args))
     assert got[0][1, 0, 0] == 4.0  # the tie at 4 s and 5 s resolves to the first
 
@@ -295,5 +296,5 @@ def test_the_side_on_and_beside_the_heading_line_and_at_the_moving_speed_is_the_
         for tail_s in (0.0, 60.0):
             args = (tn, te, zeros, zeros, np.linspace(-3.0, 3.0, n_targets), own_course, np.full(n_targets, 200.0),
                     np.ones(n_targets, dtype=bool), 0.5, 0.5, 4.0, 0.0, tail_s)
-            got = cpa_and_hazard(nodes, basis, first, step, time_s, *args)
+            got = cpa_kernel(nodes, basis, first, step, time_s, *args)
             assert_same(got, brute_force(hermite_samples(nodes, basis, first), time_s, *args))

@@ -82,7 +82,6 @@ def test_callers_arrays_of_any_kind_run_the_kernels_compiled_once():
     observation = bench_observation(10)  # hazard-only targets too: both rollouts, the per-column measures
     reference = calls(observation, None)
     before = compiled_signatures()
-    assert before["colav_explain.planner.prediction._nodes_again"] >= 1  # the second rollout was reached
     for how in ("writable", "dtype", "strided"):
         got = calls(observation, how)
         for want, value in zip(reference, got, strict=True):

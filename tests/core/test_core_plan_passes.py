@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from cpa_call import cpa_kernel
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -24,7 +25,6 @@ from colav_explain.planner.cpa import (
     TAIL_HAZARD,
     TAIL_TIME_S,
     TCPA_S,
-    cpa_and_hazard,
 )
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.prediction import OwnPrediction, predict_own, predict_targets
@@ -40,11 +40,10 @@ def full_measures(pred: OwnPrediction, observation: Observation, values, codes, 
     n = tg.count
     everyone = np.ones(n, dtype=bool)
     tn, te = predict_targets(tg.north_m, tg.east_m, values[sbmpc.VN], values[sbmpc.VE], pred.time_s)
-    got, side, ahead = cpa_and_hazard(pred.nodes, pred.basis, pred.first_sample, pred.step_s, pred.time_s, tn, te,
-                                      values[sbmpc.VN], values[sbmpc.VE], np.ascontiguousarray(tg.course_rad),
-                                      float(own.course_rad), values[sbmpc.SAFE], everyone, params.k_coll,
-                                      params.p_exponent, params.q_exponent, float(own.route.speed_mps),
-                                      params.horizon_s)
+    got, side, ahead = cpa_kernel(pred.nodes, pred.basis, pred.first_sample, pred.step_s, pred.time_s, tn, te,
+                                  values[sbmpc.VN], values[sbmpc.VE], tg.course_rad, own.course_rad,
+                                  values[sbmpc.SAFE], everyone, params.k_coll, params.p_exponent, params.q_exponent,
+                                  own.route.speed_mps, params.horizon_s)
     rules = np.empty((2, *side.shape), dtype=np.int64)
     costs._rules(got[CPA_M], side, ahead, got[ASPECT_RAD], codes[sbmpc.SITUATION], values[sbmpc.RELATIVE_BEARING],
                  values[sbmpc.ASPECT], flags[sbmpc.ASSESSED], codes[sbmpc.COST_STAGE], values[sbmpc.CONTACT],

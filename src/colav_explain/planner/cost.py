@@ -187,18 +187,11 @@ def _measure_kernel(nodes: Array, basis: Array, first: NDArray[np.int64], step_s
                     columns: NDArray[np.bool_], values: Array, side: NDArray[np.int64], ahead: NDArray[np.bool_],
                     codes: NDArray[np.int64]) -> None:
     """``cpa_and_hazard`` then ``_rules`` in one call, for the targets ``columns`` selects, into their columns."""
-    got, got_side, got_ahead = cpa_and_hazard(nodes, basis, first, step_s, time_s, targets_north_m, targets_east_m,
-                                              targets_vn_mps, targets_ve_mps, targets_course_rad, own_course_rad,
-                                              safe_distance_m, counted, k_coll, p_exponent, q_exponent,
-                                              speed_floor_mps, tail_s, columns)
-    _rules(got[CPA_M], got_side, got_ahead, got[ASPECT_RAD], situation, relative_bearing_rad, aspect_rad, assessed,
+    cpa_and_hazard(nodes, basis, first, step_s, time_s, targets_north_m, targets_east_m, targets_vn_mps,
+                   targets_ve_mps, targets_course_rad, own_course_rad, safe_distance_m, counted, k_coll, p_exponent,
+                   q_exponent, speed_floor_mps, tail_s, columns, values, side, ahead)
+    _rules(values[CPA_M], side, ahead, values[ASPECT_RAD], situation, relative_bearing_rad, aspect_rad, assessed,
            stand_on_stage, contact_m, course_offsets_rad, maneuvering, band, columns, codes)
-    for k in range(got.shape[1]):
-        for i in range(columns.shape[0]):
-            if columns[i]:
-                for row in range(7):
-                    values[row, k, i] = got[row, k, i]
-                side[k, i], ahead[k, i] = got_side[k, i], got_ahead[k, i]
 
 
 def measure(blocks: MeasureBlocks, columns: NDArray[np.bool_], pred: OwnPrediction, targets_north_m: Array,

@@ -110,17 +110,14 @@ def _hazard_loop(tn: Array, te: Array, own: tuple[Array, Array, Array, Array], t
 def _hazard_run(tn: Array, te: Array, own: tuple[Array, Array, Array, Array], time_power: Array, lo: int, hi: int,
                 pair: tuple[float, float, float, float, float], half_q: float,
                 sample_d2: Array, sample_value: Array) -> None:
-    """``_hazard_loop`` (and C·R 0 at the first sample), with ``_power``'s shortcuts taken out of the loop.
+    """``_hazard_loop`` (and C·R 0 at the first sample), for the default q = 4 with the square taken out of the loop.
 
-    Inlined with a constant exponent, the loop has no pow, which LLVM would otherwise evaluate at every sample (it
-    speculates the call to vectorise the branches); other exponents evaluate pow at every sample of the run.
+    Inlined with that constant exponent, the loop has no pow, which LLVM would otherwise evaluate at every sample (it
+    speculates the call to vectorise the branches); other exponents evaluate pow at every sample of the run (one
+    more inlined copy per constant would cost compile time for the rare exponent studies).
     """
     if half_q == 2.0:  # the default q = 4
         _hazard_loop(tn, te, own, time_power, lo, hi, pair, 2.0, sample_d2, sample_value)
-    elif half_q == 1.0:
-        _hazard_loop(tn, te, own, time_power, lo, hi, pair, 1.0, sample_d2, sample_value)
-    elif half_q == 0.5:
-        _hazard_loop(tn, te, own, time_power, lo, hi, pair, 0.5, sample_d2, sample_value)
     else:
         _hazard_loop(tn, te, own, time_power, lo, hi, pair, half_q, sample_d2, sample_value)
     if lo == 0:
@@ -132,28 +129,25 @@ def cpa_and_hazard(nodes: Array, basis: Array, first: NDArray[np.int64], step_s:
                    targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
                    targets_course_rad: Array, own_course_rad: float, safe_distance_m: Array,
                    counted: NDArray[np.bool_], k_coll: float, p_exponent: float, q_exponent: float,
-                   speed_floor_mps: float = 0.0, tail_s: float = 0.0,
-                   measured: NDArray[np.bool_] | None = None) -> tuple[Array, NDArray[np.int64], NDArray[np.bool_]]:
+                   speed_floor_mps: float, tail_s: float,
+                   measured: NDArray[np.bool_], out: Array, side: NDArray[np.int64], ahead: NDArray[np.bool_]) -> None:
     """CPA, passing geometry and hazard of every candidate (k) × target (i).
 
-    Returns the (7, k, i) values block, its rows named by the constants above: the CPA distance (m) and time
+    Writes the (7, k, i) values block ``out``, its rows named by the constants above: the CPA distance (m) and time
     (s); the own ship's bearing from the target's course at the CPA (rad); the hazard C·R over the samples (0
     where none) and its time (s, nan where none); the tail hazard and its time (0 and nan without a tail). Then
-    the (k, i) side the target passes on at the CPA (+1 starboard, −1 port, relative to the own ship's heading
-    there, ``own_course_rad`` when it is nearly stopped) and whether the own ship is then ahead of the target's
+    the (k, i) ``side`` the target passes on at the CPA (+1 starboard, −1 port, relative to the own ship's heading
+    there, ``own_course_rad`` when it is nearly stopped) and whether the own ship is then ``ahead`` of the target's
     beam (1 µm margin: frame-independent ties). The own ship is given by its prediction's ``nodes``
     (4, n_nodes + 1, n_candidates) ``step_s`` apart, ``basis`` and ``first`` (``OwnPrediction``), the targets'
     positions at the samples (n_targets, n_samples + 1), the rest per target. The relative speed in C is at least
     ``speed_floor_mps`` (a close pass while overtaking is no safer). Every result is that of the same evaluation
-    over all the samples (module docstring). ``measured`` (default: all) selects the targets evaluated; the
-    others' columns are left 0 (values) and unset (side, ahead): each target's columns depend on that target alone.
+    over all the samples (module docstring). ``measured`` selects the targets evaluated, whose columns are written;
+    the others' are left as they are (each target's columns depend on that target alone).
     """
     floor2 = speed_floor_mps * speed_floor_mps
     n_cand, n_targets, n_j = nodes.shape[2], targets_north_m.shape[0], time_s.shape[0]
     n_intervals = max(nodes.shape[1] - 2, 0) + 1
-    out = np.zeros((7, n_cand, n_targets))
-    side = np.empty((n_cand, n_targets), dtype=np.int64)
-    ahead = np.empty((n_cand, n_targets), dtype=np.bool_)
     t_cos, t_sin = np.cos(targets_course_rad), np.sin(targets_course_rad)
     own_cos, own_sin = np.cos(own_course_rad), np.sin(own_course_rad)
     last = n_j - 1
@@ -190,7 +184,7 @@ def cpa_and_hazard(nodes: Array, basis: Array, first: NDArray[np.int64], step_s:
         _own_boxes(own, step_s, own_box)
         done[:] = False
         for i in range(n_targets):
-            if measured is not None and not measured[i]:
+            if not measured[i]:
                 continue
             tvn, tve = targets_vn_mps[i], targets_ve_mps[i]
             tn, te = targets_north_m[i], targets_east_m[i]
@@ -272,7 +266,7 @@ def cpa_and_hazard(nodes: Array, basis: Array, first: NDArray[np.int64], step_s:
             vn_c, ve_c = own_vn[best_j], own_ve[best_j]
             out[0, k, i], out[1, k, i] = np.sqrt(best_d2), time_s[best_j]
             rel_n, rel_e = tn[best_j] - own_n[best_j], te[best_j] - own_e[best_j]
-            out[4, k, i], out[6, k, i] = np.nan, np.nan
+            out[3, k, i], out[4, k, i], out[5, k, i], out[6, k, i] = 0.0, np.nan, 0.0, np.nan
             last_vn, last_ve = own_vn[last], own_ve[last]
             rn, re = tn[last] - own_n[last], te[last] - own_e[last]
             wn, we = tvn - last_vn, tve - last_ve
@@ -304,4 +298,3 @@ def cpa_and_hazard(nodes: Array, basis: Array, first: NDArray[np.int64], step_s:
             out[2, k, i] = wrap_kernel(np.arctan2(-rel_e, -rel_n) - targets_course_rad[i])
             if top > 0.0:
                 out[3, k, i], out[4, k, i] = top, time_s[top_j]
-    return out, side, ahead

@@ -352,61 +352,64 @@ def _roll(nodes: Array, release: Array, lane: NDArray[np.int64], begin: NDArray[
 
 
 @njit(cache=True, error_model="numpy")
-def _nodes(north_m: float, east_m: float, course_rad: float, speed_mps: float, leg: int, n_nodes: int, legs: Array,
+def _nodes(north_m: float, east_m: float, course_rad: float, speed_mps: float, leg: int, n_nodes: int,
+           earlier_nodes: Array, earlier_return_time: Array, earlier_release: Array, legs: Array,
            lookahead_m: float, acceptance_radius_m: float, speed_ref_mps: float,
            constants: tuple[float, float, float, float, float], course_offsets_rad: Array, speed_factors: Array,
            targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
-           safe_distance_m: Array, answered: NDArray[np.bool_],
-           step_s: float) -> tuple[Array, Array]:
-    """Every candidate's rollout from the ship's state (:func:`_roll`): the nodes and the releases.
+           safe_distance_m: Array, answered: NDArray[np.bool_], step_s: float) -> tuple[Array, Array]:
+    """Every candidate's rollout (:func:`_roll`): the nodes and the releases.
 
     The nodes are (4, n_nodes + 1, n_candidates): north, east, v_north, v_east; the releases (6, n_candidates) the
     return time (s), then the state at the release node (:attr:`OwnPrediction.release_state`): inf, then zeros and −1
     for a candidate never released (one block: each array a compiled call returns costs its boxing).
+
+    Without an earlier rollout (``earlier_nodes`` of no candidate) every candidate starts at node 0 from the ship's
+    state. With one, for more answered targets (its nodes, return times and release states): a candidate it
+    released at node c is rolled out again from its state there, held (it was held up to that node and its nodes up
+    to it are the earlier ones, see :func:`predict_own`); the others are copied. One kernel for both, so that the
+    rollout is compiled once.
     """
     n_cand = course_offsets_rad.shape[0]
-    start = np.empty((7, n_cand))
-    start[0], start[1], start[2], start[3], start[4], start[5], start[6] = \
-        north_m, east_m, course_rad, np.cos(course_rad), np.sin(course_rad), speed_mps, leg
-    nodes, release = np.empty((4, n_nodes + 1, n_cand)), np.zeros((6, n_cand))
-    release[0], release[5] = np.inf, -1.0
-    _roll(nodes, release, np.arange(n_cand), np.zeros(n_cand, dtype=np.int64), start, legs, lookahead_m,
-          acceptance_radius_m, speed_ref_mps, constants, course_offsets_rad, speed_factors, targets_north_m,
-          targets_east_m, targets_vn_mps, targets_ve_mps, safe_distance_m, answered, step_s)
-    return nodes, release
-
-
-@njit(cache=True, error_model="numpy")
-def _nodes_again(earlier_nodes: Array, earlier_return_time: Array, earlier_release: Array, legs: Array,
-                 lookahead_m: float, acceptance_radius_m: float, speed_ref_mps: float,
-                 constants: tuple[float, float, float, float, float], course_offsets_rad: Array, speed_factors: Array,
-                 targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
-                 safe_distance_m: Array, answered: NDArray[np.bool_], step_s: float) -> tuple[Array, Array]:
-    """:func:`_nodes` for more answered targets from an earlier rollout (its nodes, return times, release states).
-
-    A candidate the earlier rollout released at node c is rolled out again from its state there, held (it was held
-    up to that node and its nodes up to it are the earlier ones, see :func:`predict_own`); the others are copied.
-    """
-    nodes, release = earlier_nodes.copy(), np.empty((6, earlier_return_time.shape[0]))
-    release[0], release[1:] = earlier_return_time, earlier_release
-    released = np.flatnonzero(np.isfinite(earlier_return_time))
-    at = np.rint(earlier_return_time[released] / step_s).astype(np.int64)  # the node c of a return time c·h
-    order = np.argsort(at, kind="mergesort")
-    lane, begin = released[order], at[order]
-    n_run = lane.shape[0]
-    start, offsets, factors = np.empty((7, n_run)), np.empty(n_run), np.empty(n_run)
+    if earlier_nodes.shape[2] == 0:
+        nodes, release = np.empty((4, n_nodes + 1, n_cand)), np.zeros((6, n_cand))
+        lane, begin, n_run = np.arange(n_cand), np.zeros(n_cand, dtype=np.int64), n_cand
+        start = np.empty((7, n_cand))
+        for k in range(n_cand):
+            release[0, k], release[5, k] = np.inf, -1.0
+            start[0, k], start[1, k], start[2, k], start[3, k], start[4, k], start[5, k], start[6, k] = \
+                north_m, east_m, course_rad, np.cos(course_rad), np.sin(course_rad), speed_mps, leg
+    else:
+        nodes, release = earlier_nodes.copy(), np.empty((6, n_cand))
+        for k in range(n_cand):
+            release[0, k] = earlier_return_time[k]
+            for r in range(5):
+                release[1 + r, k] = earlier_release[r, k]
+        released = np.flatnonzero(np.isfinite(earlier_return_time))
+        at = np.rint(earlier_return_time[released] / step_s).astype(np.int64)  # the node c of a return time c·h
+        order = np.argsort(at, kind="mergesort")
+        lane, begin = released[order], at[order]
+        n_run = lane.shape[0]
+        start = np.empty((7, n_run))
+        for i in range(n_run):
+            k, c = lane[i], begin[i]
+            start[0, i], start[1, i] = nodes[0, c, k], nodes[1, c, k]
+            for r in range(5):
+                start[2 + r, i] = release[1 + r, k]
+            release[0, k], release[1, k], release[2, k], release[3, k], release[4, k], release[5, k] = \
+                np.inf, 0.0, 0.0, 0.0, 0.0, -1.0
+    offsets, factors = np.empty(n_run), np.empty(n_run)
     for i in range(n_run):
-        k, c = lane[i], begin[i]
-        start[0, i], start[1, i] = nodes[0, c, k], nodes[1, c, k]
-        for r in range(5):
-            start[2 + r, i] = release[1 + r, k]
-        offsets[i], factors[i] = course_offsets_rad[k], speed_factors[k]
-        release[0, k], release[1, k], release[2, k], release[3, k], release[4, k], release[5, k] = \
-            np.inf, 0.0, 0.0, 0.0, 0.0, -1.0
-    _roll(nodes, release, lane, begin, start, legs, lookahead_m,
-          acceptance_radius_m, speed_ref_mps, constants, offsets, factors, targets_north_m, targets_east_m,
-          targets_vn_mps, targets_ve_mps, safe_distance_m, answered, step_s)
+        offsets[i], factors[i] = course_offsets_rad[lane[i]], speed_factors[lane[i]]
+    _roll(nodes, release, lane, begin, start, legs, lookahead_m, acceptance_radius_m, speed_ref_mps, constants,
+          offsets, factors, targets_north_m, targets_east_m, targets_vn_mps, targets_ve_mps, safe_distance_m,
+          answered, step_s)
     return nodes, release
+
+
+_NO_EARLIER: tuple[Array, Array, Array] = (kernel_array(np.empty((4, 0, 0))), kernel_array(np.empty(0)),
+                                             kernel_array(np.empty((5, 0))))
+"""What :func:`_nodes` takes for the earlier rollout when there is none."""
 
 
 def predict_own(north_m: float, east_m: float, course_rad: float, speed_mps: float, leg: int,
@@ -434,12 +437,12 @@ def predict_own(north_m: float, east_m: float, course_rad: float, speed_mps: flo
               kernel_array(course_offsets_rad), kernel_array(speed_factors), kernel_array(targets_north_m),
               kernel_array(targets_east_m), kernel_array(targets_vn_mps), kernel_array(targets_ve_mps),
               kernel_array(safe_distance_m), answered, float(h))
+    before = _NO_EARLIER
     if earlier is not None and earlier.answered.any() and not (earlier.answered & ~answered).any():
-        nodes, release = _nodes_again(kernel_array(earlier.nodes), kernel_array(earlier.return_time_s),
-                                      kernel_array(earlier.release_state), *shared)
-    else:
-        nodes, release = _nodes(
-            float(north_m), float(east_m), float(course_rad), float(speed_mps), int(leg), n_nodes, *shared)
+        before = (kernel_array(earlier.nodes), kernel_array(earlier.return_time_s), kernel_array(earlier.release_state))
+    earlier_nodes, earlier_return_time, earlier_release = before
+    nodes, release = _nodes(float(north_m), float(east_m), float(course_rad), float(speed_mps), int(leg), n_nodes,
+                            earlier_nodes, earlier_return_time, earlier_release, *shared)
     answered = answered.copy()
     for a in (nodes, release, answered):
         a.setflags(write=False)

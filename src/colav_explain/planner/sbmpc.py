@@ -315,7 +315,9 @@ def _assess_kernel(own: tuple[float, float, float, float, float, float, float, f
     situation, geometry = enc._classify_kernel(own_north_m, own_east_m, own_course_rad, own_speed_mps, north_m, east_m,
                                                course_rad, speed_mps, moving_speed_mps, head_on_angle_rad,
                                                overtaking_angle_rad)
-    values[:6] = geometry
+    for row in range(6):  # element by element: a slice assignment compiles numba's shape-mismatch error message
+        for i in range(n):
+            values[row, i] = geometry[row, i]
     for i in range(n):
         rng, cpa, tcpa = geometry[0, i], geometry[4, i], geometry[5, i]
         contact = 0.5 * (own_length_m + length_m[i])
@@ -573,8 +575,10 @@ def _decide_kernel(measured: Array, side_at_cpa: NDArray[np.int64], crosses_ahea
                      course_offsets_rad, maneuvering, band, np.ones(n, dtype=np.bool_), rules)
         judged, counted = _judge_hazards(hazard, hazard_time_s, tail_hazard, tail_time_s, in_play,
                                          cost_stage == enc.STAND_ON_KEEP, keep_index)
-    out[HAZARD_ONLY] = ~assessed & counted[0]
-    any_hazard_only = out[HAZARD_ONLY].any()
+    any_hazard_only = False
+    for i in range(n):  # element by element: a row assignment compiles numba's shape-mismatch error message
+        out[HAZARD_ONLY, i] = not assessed[i] and counted[0, i]
+        any_hazard_only = any_hazard_only or out[HAZARD_ONLY, i]
     far, on_course = np.empty(n, dtype=np.bool_), np.empty(n, dtype=np.bool_)
     for i in range(n):
         ring_m = values[SAFE, i] + d_close_m - d_safe_m
@@ -593,7 +597,8 @@ def _decide_kernel(measured: Array, side_at_cpa: NDArray[np.int64], crosses_ahea
                                 last_offset_rad, last_factor, switch if in_force else 0.0, kappa, kappa_against,
                                 kappa_tc, k_p, k_chi_starboard, k_chi_port, k_dp, k_dchi_starboard, k_dchi_port,
                                 min_alteration_rad, switch_cost)
-    out[STAYS_IN_PLAY] = assessed | out[HAZARD_ONLY]
+    for i in range(n):
+        out[STAYS_IN_PLAY, i] = assessed[i] or out[HAZARD_ONLY, i]
     return _choose(terms[7], course_offsets_rad, speed_factors), active, out, cost_stage, judged, rules, terms
 
 

@@ -1,0 +1,29 @@
+"""The compiled CPA kernel called from a test as the planner calls it (``cost.measure``), so that it is one version.
+
+The arrays go through ``kernel_array`` (read-only, C-contiguous), every target is measured, and the blocks it
+writes are returned.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from colav_explain.planner.cpa import cpa_and_hazard
+from colav_explain.sim.state import kernel_array
+
+
+def cpa_kernel(nodes, basis, first, step_s, time_s, targets_north_m, targets_east_m, targets_vn_mps, targets_ve_mps,
+               targets_course_rad, own_course_rad, safe_distance_m, counted, k_coll, p_exponent, q_exponent,
+               speed_floor_mps=0.0, tail_s=0.0):
+    """``cpa_and_hazard`` of every candidate × target: the (7, k, i) values, the (k, i) side and ahead blocks."""
+    n_cand, n_targets = nodes.shape[2], len(targets_north_m)
+    out, side, ahead = (np.full((7, n_cand, n_targets), -1.0), np.full((n_cand, n_targets), 7, dtype=np.int64),
+                        np.zeros((n_cand, n_targets), dtype=bool))
+    f64 = kernel_array
+    cpa_and_hazard(f64(nodes), f64(basis), kernel_array(first, np.int64), float(step_s), f64(time_s),
+                   f64(targets_north_m), f64(targets_east_m), f64(targets_vn_mps), f64(targets_ve_mps),
+                   f64(targets_course_rad), float(own_course_rad), f64(safe_distance_m),
+                   kernel_array(counted, np.bool_), float(k_coll), float(p_exponent), float(q_exponent),
+                   float(speed_floor_mps), float(tail_s), kernel_array(np.ones(n_targets, dtype=bool), np.bool_), out,
+                   side, ahead)
+    return out, side, ahead
