@@ -60,10 +60,14 @@ def test_playback_transport_and_keyboard(open_page: Any) -> None:
     s = xai(page)
     assert s["time"] == 0 and not s["playing"] and s["duration"] > 0
     page.select_option(tid("speed"), "16")
+    start_ms = page.evaluate("performance.now()")
     page.click(tid("play"))
     page.clock.run_for(1000)
     s = xai(page)
-    assert s["playing"] and s["rate"] == 16 and 10.0 <= s["time"] <= 20.0 + 1e-9, s["time"]  # 16 s of fake clock
+    # the installed clock also flows with real time: 1 s of it run on, plus however long the calls took (load)
+    elapsed_s = (page.evaluate("performance.now()") - start_ms) / 1000.0
+    assert elapsed_s >= 1.0
+    assert s["playing"] and s["rate"] == 16 and 10.0 <= s["time"] <= 16.0 * elapsed_s + 1e-9, (s["time"], elapsed_s)
     key(page, "Space")
     paused = xai(page)
     assert not paused["playing"]
