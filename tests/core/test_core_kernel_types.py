@@ -9,8 +9,12 @@ compile the planner again (about a minute of CPU for the rollout): the public fu
 from __future__ import annotations
 
 import dataclasses
+import json
+import os
 import pickle
+import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 from numba.core.registry import CPUDispatcher
@@ -24,6 +28,9 @@ from colav_explain.planner.sbmpc import NOMINAL_MEMORY, plan
 from colav_explain.sim.state import Observation, TargetStates, kernel_array
 
 PARAMS = SbmpcParams()
+HERE = Path(__file__).resolve().parent
+SMALL_CALLEES = {"_rules", "_terms_kernel", "_block_sum"}
+"""Small kernels that two compiled callers call with different argument types (a version each, ~1 s to compile)."""
 
 
 def compiled_signatures() -> dict[str, int]:
@@ -99,3 +106,25 @@ def test_kernel_array_views_without_copying_or_writing():
     assert converted.dtype == np.float64 and not converted.flags.writeable
     strided = kernel_array(np.arange(10.0)[::2])
     assert strided.flags.c_contiguous and list(strided) == [0.0, 2.0, 4.0, 6.0, 8.0]
+
+
+_FRESH = """
+import json
+from colav_explain.bench import bench_observation
+from test_core_kernel_types import calls, compiled_signatures
+for n in (1, 4, 10):  # every target assessed; hazard-only targets (both rollouts, the per-column measures)
+    calls(bench_observation(n), None)
+print(json.dumps(compiled_signatures()))
+"""
+
+
+def test_a_fresh_process_runs_one_version_of_each_kernel_plan_calls():
+    """In a fresh process (no other test's calls), the planner's paths need one version of each kernel."""
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(HERE), os.environ.get("PYTHONPATH", "")])}
+    done = subprocess.run([sys.executable, "-c", _FRESH], env=env, capture_output=True, text=True, check=True)
+    counts = json.loads(done.stdout)
+    assert counts["colav_explain.planner.prediction._nodes"] == 1  # both rollouts: one kernel, one version
+    assert counts["colav_explain.planner.cost._measure_kernel"] == 1  # both measures of a plan
+    assert counts["colav_explain.planner.sbmpc._decide_kernel"] == 1
+    several = {name for name, n in counts.items() if n > 1}
+    assert {name.rsplit(".", 1)[1] for name in several} <= SMALL_CALLEES, several

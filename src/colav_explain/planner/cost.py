@@ -26,7 +26,6 @@ SB-MPC takes max_i max_t of (C R + κ μ + κ_TC τ) instead; see ``docs/planner
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import partial
 
 import numpy as np
 from numba import njit
@@ -208,18 +207,18 @@ def measure(blocks: MeasureBlocks, columns: NDArray[np.bool_], pred: OwnPredicti
     transitions are judged for every candidate whatever its own CPA; ``stand_on_stage`` is the Rule 17 stage
     per target and ``maneuvering`` (k,) marks the candidates that leave the autopilot's references.
     ``speed_ref_mps`` is the floor of the relative speed in C (the autopilot's speed reference).
+
+    A step of :func:`sbmpc.plan`, called twice per plan at most: it takes the planner's arrays as they are, read-only
+    and C-contiguous (``sim.state.kernel_array``), unconverted, so that each call costs no conversion.
     """
     # CPA along each prediction, passing geometry at CPA and hazard C R of the relevant targets (planner.cpa), then
     # the rules: one compiled call
-    f64, i64, flag = kernel_array, partial(kernel_array, dtype=np.int64), partial(kernel_array, dtype=np.bool_)
     _measure_kernel(
-        f64(pred.nodes), f64(pred.basis), i64(pred.first_sample), float(pred.step_s), f64(pred.time_s),
-        f64(targets_north_m), f64(targets_east_m), f64(targets_vn_mps), f64(targets_ve_mps), f64(targets_course_rad),
-        float(own_course_rad), f64(safe_distance_m), flag(relevant), float(params.k_coll), float(params.p_exponent),
-        float(params.q_exponent), float(speed_ref_mps), float(params.horizon_s), i64(encounter.situation),
-        f64(encounter.relative_bearing_rad), f64(encounter.aspect_rad), flag(assessed), i64(stand_on_stage),
-        f64(contact_m), f64(course_offsets_rad), flag(maneuvering), float(params.side_deadband_rad), flag(columns),
-        *blocks)
+        pred.nodes, pred.basis, pred.first_sample, pred.step_s, pred.time_s, targets_north_m, targets_east_m,
+        targets_vn_mps, targets_ve_mps, targets_course_rad, float(own_course_rad), safe_distance_m, relevant,
+        float(params.k_coll), float(params.p_exponent), float(params.q_exponent), float(speed_ref_mps),
+        float(params.horizon_s), encounter.situation, encounter.relative_bearing_rad, encounter.aspect_rad, assessed,
+        stand_on_stage, contact_m, course_offsets_rad, maneuvering, float(params.side_deadband_rad), columns, *blocks)
 
 
 def measures(blocks: MeasureBlocks, judged: Array, codes: NDArray[np.int64]) -> Measures:

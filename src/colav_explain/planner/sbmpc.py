@@ -626,14 +626,14 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
                        factors, tg.north_m, tg.east_m, vn, ve, safe, params, assessed)
     tn, te = costs.frozen(*predict_targets(kernel_array(tg.north_m), kernel_array(tg.east_m), vn, ve, pred.time_s))
     blocks = costs.measure_blocks(offsets.shape[0], tg.count)
-    inputs = (tn, te, vn, ve, tg.course_rad, safe, contact, everyone, encounter, own.course_rad, offsets, params,
-              assessed, cost_stage, maneuvering, own.route.speed_mps)
+    inputs = (tn, te, vn, ve, kernel_array(tg.course_rad), safe, contact, everyone, encounter, own.course_rad, offsets,
+              params, assessed, cost_stage, maneuvering, own.route.speed_mps)
     n_assessed = int(np.count_nonzero(assessed))  # cheaper than a numpy reduction
     rest = everyone if tg.count else None
     if n_assessed < tg.count:
         # hazard-only targets also hold the maneuver until they are passed: their columns first, then either the
         # rollout again with them and every column, or the assessed targets' columns of this rollout
-        costs.measure(blocks, ~assessed, pred, *inputs)
+        costs.measure(blocks, kernel_array(~assessed, np.bool_), pred, *inputs)
         again, answered = _answering(blocks[0], assessed, flags[HELD_IN_PLAY])
         if again:
             pred = predict_own(own.north_m, own.east_m, own.course_rad, own.speed_mps, leg, own.route, own.model,
