@@ -159,11 +159,9 @@ def cpa_and_hazard(nodes: Array, basis: Array, first: NDArray[np.int64], step_s:
     time_power = np.empty(n_j)  # t_j^p, the same for every candidate and target
     for j in range(n_j):
         time_power[j] = _power(time_s[j], p_exponent)
-    usable = np.empty(n_intervals, dtype=np.bool_)  # the intervals with samples
     beyond = np.zeros(n_intervals, dtype=np.bool_)  # samples past the interval's end node (s > 1): never pruned
     for a in range(n_intervals):
-        usable[a] = first[a + 1] > first[a]
-        beyond[a] = usable[a] and basis[4, first[a + 1] - 1] > 1.0
+        beyond[a] = first[a + 1] > first[a] and basis[4, first[a + 1] - 1] > 1.0
     target_box = _target_boxes(targets_north_m, targets_east_m, first, n_intervals)
     n_nodes = nodes.shape[1]
     block = np.empty((_BLOCK, 4, n_nodes))  # the nodes of _BLOCK candidates, each contiguous
