@@ -28,11 +28,16 @@ from numpy.typing import NDArray
 
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.sim.guidance import (
+    ANGLE,
+    COS,
+    SIN,
+    START_E,
+    START_N,
     RouteGeometry,
     active_leg_kernel,
+    cross_track,
     leg_done_kernel,
-    leg_kernel,
-    los_course_kernel,
+    los_angle,
     los_direction_from_cross,
 )
 from colav_explain.sim.state import kernel_array
@@ -244,6 +249,13 @@ def _advance(n: int, north: Array, east: Array, course: Array, cos_course: Array
 
 
 @njit(cache=True, inline="always")
+def _load_leg(lane_legs: Array, i: int, legs: Array, leg: int) -> None:
+    """Rollout i's copy of its active leg's start north, east (m), angle α (rad), cos α and sin α."""
+    lane_legs[0, i], lane_legs[1, i], lane_legs[2, i] = legs[leg, START_N], legs[leg, START_E], legs[leg, ANGLE]
+    lane_legs[3, i], lane_legs[4, i] = legs[leg, COS], legs[leg, SIN]
+
+
+@njit(cache=True, inline="always")
 def _store_node(nodes: Array, c: int, k: int, north_m: float, east_m: float, speed_mps: float, cos_course: float,
                 sin_course: float) -> None:
     """Node c of candidate k: position and velocity (U cos χ, U sin χ)."""
@@ -265,8 +277,9 @@ def _roll(nodes: Array, release: Array, lane: NDArray[np.int64], begin: NDArray[
     n_candidates)) and, at its release, the return time (s) and the state there without the position (``release``,
     (6, n_candidates)), with the offsets ``course_offsets_rad[i]``, ``speed_factors[i]``;
     only the ``answered`` targets hold them. The rollouts advance in lock-step; at each node, in passes over those
-    begun: the node; the leg switching and cross-track error; the release test of those still held (the targets'
-    positions at the node computed once); the LOS course command (one C library ``atan`` each); then one RK4 step
+    begun: the leg switching; the cross-track errors and LOS courses (a vectorised pass: each rollout's active leg is
+    copied out of the leg table when it changes, ``guidance.atan_kernel`` has no call); the node; the release test
+    of those still held (the targets' positions at the node computed once); the course command; then one RK4 step
     of all of them (:func:`_advance`, vectorised when no turn can exceed ``SMALL_TURN_RAD``). Each rollout depends
     on its own start only, not on the others.
     """
@@ -291,6 +304,7 @@ def _roll(nodes: Array, release: Array, lane: NDArray[np.int64], begin: NDArray[
             start[0, j], start[1, j], start[2, j], start[3, j], start[4, j], start[5, j]
         course_cmd[i], speed_cmd[i] = course[i], speed[i]
     active_leg, cross, course_ref = np.empty(n_run, dtype=np.int64), np.empty(n_run), np.empty(n_run)
+    lane_legs = np.empty((5, n_run))  # each rollout's active leg (``_load_leg``): the LOS pass reads no leg table
     offset = np.empty(n_run)
     # the rollouts still held, in order (a shrinking list), and the target that held each at the last node
     held, holding = np.empty(n_run, dtype=np.int64), np.zeros(n_run, dtype=np.int64)
@@ -304,6 +318,7 @@ def _roll(nodes: Array, release: Array, lane: NDArray[np.int64], begin: NDArray[
                 start[0, i], start[1, i], start[2, i], start[3, i], start[4, i], start[5, i]
             active_leg[i], offset[i], speed_cmd[i] = int(start[6, i]), course_offsets_rad[i], \
                 speed_ref_mps * speed_factors[i]
+            _load_leg(lane_legs, i, legs, active_leg[i])
             if n_answered > 0 and (offset[i] != 0.0 or speed_factors[i] != 1.0):
                 held[n_held] = i
                 n_held += 1
@@ -313,10 +328,15 @@ def _roll(nodes: Array, release: Array, lane: NDArray[np.int64], begin: NDArray[
             for i in range(n_begun):  # the switch is rare: the loop only tests, and stores only on a switch
                 if leg_done_kernel(legs, acceptance_radius_m, north[i], east[i], active_leg[i]):
                     active_leg[i] = active_leg_kernel(legs, acceptance_radius_m, north[i], east[i], active_leg[i] + 1)
-        for i in range(n_begun):  # a loop of C library calls (atan), which also stores the node
+                    _load_leg(lane_legs, i, legs, active_leg[i])
+        # the cross-track errors and LOS courses: no call, no gather, so that LLVM vectorises the loop (unsigned
+        # indices: no negative-index wrap-around)
+        for i in range(np.uint64(n_begun)):
+            cross[i] = cross_track(north[i] - lane_legs[0, i], east[i] - lane_legs[1, i], lane_legs[3, i],
+                                   lane_legs[4, i])
+            course_ref[i] = los_angle(lane_legs[2, i], lookahead_m, cross[i])
+        for i in range(n_begun):
             _store_node(nodes, c, lane[i], north[i], east[i], speed[i], cos_course[i], sin_course[i])
-            cross[i] = leg_kernel(legs, active_leg[i], north[i], east[i])[1]
-            course_ref[i] = los_course_kernel(legs, lookahead_m, active_leg[i], cross[i])
         if n_held > 0:
             node_vn, node_ve = nodes[2, c], nodes[3, c]
             for j in range(n_answered):

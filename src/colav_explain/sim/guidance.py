@@ -12,6 +12,7 @@ planner's rollout calls those parts directly (the cross-track error shared with 
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -81,18 +82,63 @@ class RouteGeometry:
 
 # The one-ship kernels are inlined into their callers (numba ``inline="always"``): a call that passes an array
 # costs reference counting, which at ~10⁴ calls per plan outweighed the arithmetic.
+_ATAN_P = (-8.750608600031904122785e-1, -1.615753718733365076637e1, -7.500855792314704667340e1,
+           -1.228866684490136173410e2, -6.485021904942025371773e1)
+_ATAN_Q = (2.485846490142306297962e1, 1.650270098316988542046e2, 4.328810604912902668951e2,
+           4.853903996359136964868e2, 1.945506571482613964425e2)
+"""Cephes ``atan`` (S. L. Moshier, Cephes Math Library 2.8, atan.c): atan t = t + t z P(z) / Q(z), z = t², for
+|t| <= 0.66; Q's leading coefficient is 1."""
+_TAN_3PI_8 = 2.41421356237309504880
+_PI_2_LOW = 6.123233995736765886130e-17
+"""π/2 − fl(π/2): the low part added back after the range reduction (half of it for π/4)."""
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def atan_kernel(x: float) -> float:
+    """Atan x (rad) by Cephes' range reduction and rational function (``_ATAN_P``, ``_ATAN_Q``), without a branch.
+
+    |x| > tan(3π/8): π/2 + atan(−1/|x|); |x| > 0.66: π/4 + atan((|x| − 1)/(|x| + 1)); else atan |x|; then the sign
+    of x (so atan(−0) = −0).
+    Selects instead of branches and no C library call, so that a loop of these vectorises (the LOS course of every
+    rollout at every node). Within 1 ulp of the C library's ``atan`` (``tests/core/test_core_atan.py``), and the
+    same on every machine (no libm variant chosen at run time).
+    """
+    a = abs(x)
+    big, mid = a > _TAN_3PI_8, a > 0.66
+    t = -1.0 / (a if big else 1.0) if big else ((a - 1.0) / (a + 1.0) if mid else a)
+    base = 0.5 * np.pi if big else (0.25 * np.pi if mid else 0.0)
+    low = _PI_2_LOW if big else (0.5 * _PI_2_LOW if mid else 0.0)
+    z = t * t
+    p, q = _ATAN_P, _ATAN_Q
+    num = (((p[0] * z + p[1]) * z + p[2]) * z + p[3]) * z + p[4]
+    den = ((((z + q[0]) * z + q[1]) * z + q[2]) * z + q[3]) * z + q[4]
+    return math.copysign(base + ((t * (z * num / den) + t) + low), x)
+
+
+@njit(cache=True, inline="always")
+def cross_track(dn_m: float, de_m: float, cos_leg: float, sin_leg: float) -> float:
+    """Cross-track error e (m) of a ship (dn, de) (m) from its leg's start, on a leg of direction (cos α, sin α)."""
+    return -dn_m * sin_leg + de_m * cos_leg
+
+
 @njit(cache=True, inline="always")
 def leg_kernel(legs: Array, leg: int, north_m: float, east_m: float) -> tuple[float, float]:
     """Along-track distance and cross-track error (m) of one ship on leg ``leg``."""
     dn, de = north_m - legs[leg, START_N], east_m - legs[leg, START_E]
     ca, sa = legs[leg, COS], legs[leg, SIN]
-    return dn * ca + de * sa, -dn * sa + de * ca
+    return dn * ca + de * sa, cross_track(dn, de, ca, sa)
+
+
+@njit(cache=True, inline="always")
+def los_angle(leg_angle_rad: float, lookahead_m: float, cross_m: float) -> float:
+    """LOS course reference χ_d = α + atan(−e / Δ) (rad) from the leg angle α and the cross-track error e (m)."""
+    return leg_angle_rad - atan_kernel(cross_m / lookahead_m)
 
 
 @njit(cache=True, inline="always")
 def los_course_kernel(legs: Array, lookahead_m: float, leg: int, cross_m: float) -> float:
     """LOS course reference χ_d = α + atan(−e / Δ) (rad) on leg ``leg`` from the cross-track error e (m)."""
-    return legs[leg, ANGLE] - np.arctan(cross_m / lookahead_m)
+    return los_angle(legs[leg, ANGLE], lookahead_m, cross_m)
 
 
 @njit(cache=True, inline="always")
