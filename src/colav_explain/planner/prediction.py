@@ -449,20 +449,33 @@ def predict_own(north_m: float, east_m: float, course_rad: float, speed_mps: flo
     ones; a candidate it never released is held throughout all the same. The result is the full rollout's, bit for
     bit (each candidate's rollout is independent of the others).
     """
+    answered = kernel_array(np.ones(len(targets_north_m), dtype=np.bool_) if answered is None else answered, np.bool_)
+    return rollout(north_m, east_m, course_rad, speed_mps, leg, route, model, kernel_array(course_offsets_rad),
+                   kernel_array(speed_factors), kernel_array(targets_north_m), kernel_array(targets_east_m),
+                   kernel_array(targets_vn_mps), kernel_array(targets_ve_mps), kernel_array(safe_distance_m), params,
+                   answered, earlier)
+
+
+def rollout(north_m: float, east_m: float, course_rad: float, speed_mps: float, leg: int, route: RouteGeometry,
+            model: VesselModel, course_offsets_rad: Array, speed_factors: Array, targets_north_m: Array,
+            targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array, safe_distance_m: Array,
+            params: SbmpcParams, answered: NDArray[np.bool_], earlier: OwnPrediction | None = None) -> OwnPrediction:
+    """:func:`predict_own` for arrays that are the kernels' type already (``sim.state.kernel_array``), unconverted.
+
+    The planner's own path: its arrays are converted once per plan, not at each of its two rollouts.
+    """
     h = params.prediction_step_s
     time_s, basis, first, n_nodes = _sampling(float(h), float(params.sample_step_s), int(params.n_samples))
-    answered = kernel_array(np.ones(len(targets_north_m), dtype=np.bool_) if answered is None else answered, np.bool_)
     legs, lookahead_m, acceptance_m = route.kernel_args()
-    shared = (kernel_array(legs), lookahead_m, acceptance_m, float(route.speed_mps), model_constants(model),
-              kernel_array(course_offsets_rad), kernel_array(speed_factors), kernel_array(targets_north_m),
-              kernel_array(targets_east_m), kernel_array(targets_vn_mps), kernel_array(targets_ve_mps),
-              kernel_array(safe_distance_m), answered, float(h))
     before = _NO_EARLIER
     if earlier is not None and earlier.answered.any() and not (earlier.answered & ~answered).any():
         before = (kernel_array(earlier.nodes), kernel_array(earlier.return_time_s), kernel_array(earlier.release_state))
     earlier_nodes, earlier_return_time, earlier_release = before
     nodes, release = _nodes(float(north_m), float(east_m), float(course_rad), float(speed_mps), int(leg), n_nodes,
-                            earlier_nodes, earlier_return_time, earlier_release, *shared)
+                            earlier_nodes, earlier_return_time, earlier_release, kernel_array(legs), lookahead_m,
+                            acceptance_m, float(route.speed_mps), model_constants(model), course_offsets_rad,
+                            speed_factors, targets_north_m, targets_east_m, targets_vn_mps, targets_ve_mps,
+                            safe_distance_m, answered, float(h))
     answered = answered.copy()
     for a in (nodes, release, answered):
         a.setflags(write=False)

@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import lru_cache
+from itertools import compress
 
 import numpy as np
 from numba import njit
@@ -24,7 +25,7 @@ from colav_explain.planner.cost import Measures
 from colav_explain.planner.cpa import ASPECT_RAD, CPA_M, HAZARD, HAZARD_TIME_S, TAIL_HAZARD, TAIL_TIME_S
 from colav_explain.planner.encounter import Encounter
 from colav_explain.planner.params import SbmpcParams
-from colav_explain.planner.prediction import OwnPrediction, predict_own, predict_targets
+from colav_explain.planner.prediction import OwnPrediction, predict_targets, rollout
 from colav_explain.sim.guidance import guide_kernel
 from colav_explain.sim.state import Observation, kernel_array, readonly
 
@@ -610,6 +611,7 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     the measures are repeated when hazard-only targets hold the maneuver too.
     """
     own, tg = observation.own, observation.targets
+    north, east = kernel_array(tg.north_m), kernel_array(tg.east_m)  # once per plan for every compiled step
     limits, weights = _packed(params)
     rows = _memory_rows(memory, tg.ids)
     codes, values, flags, course_ref_rad, leg, _ = _assess(observation, rows, limits)
@@ -622,9 +624,10 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     recent = _recent_change(observation, memory, params)
 
     # the offset is held until the answered targets are passed along each candidate's prediction
-    pred = predict_own(own.north_m, own.east_m, own.course_rad, own.speed_mps, leg, own.route, own.model, offsets,
-                       factors, tg.north_m, tg.east_m, vn, ve, safe, params, assessed)
-    tn, te = costs.frozen(*predict_targets(kernel_array(tg.north_m), kernel_array(tg.east_m), vn, ve, pred.time_s))
+    # (the assessment's rows and flags and the candidate grid are read-only and C-contiguous already)
+    pred = rollout(own.north_m, own.east_m, own.course_rad, own.speed_mps, leg, own.route, own.model, offsets, factors,
+                   north, east, vn, ve, safe, params, assessed)
+    tn, te = costs.frozen(*predict_targets(north, east, vn, ve, pred.time_s))
     blocks = costs.measure_blocks(offsets.shape[0], tg.count)
     inputs = (tn, te, vn, ve, kernel_array(tg.course_rad), safe, contact, everyone, encounter, own.course_rad, offsets,
               params, assessed, cost_stage, maneuvering, own.route.speed_mps)
@@ -636,8 +639,8 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
         costs.measure(blocks, kernel_array(~assessed, np.bool_), pred, *inputs)
         again, answered = _answering(blocks[0], assessed, flags[HELD_IN_PLAY])
         if again:
-            pred = predict_own(own.north_m, own.east_m, own.course_rad, own.speed_mps, leg, own.route, own.model,
-                               offsets, factors, tg.north_m, tg.east_m, vn, ve, safe, params, answered, pred)
+            pred = rollout(own.north_m, own.east_m, own.course_rad, own.speed_mps, leg, own.route, own.model, offsets,
+                           factors, north, east, vn, ve, safe, params, kernel_array(answered, np.bool_), pred)
         else:
             rest = assessed if n_assessed else None
     if rest is not None:
@@ -649,16 +652,15 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     memory_in = memory if active else NOMINAL_MEMORY
     ids, (situations, stages) = tg.ids, codes[:COST_STAGE].tolist()
     hold_situation, hold_stage, stays_passed = flags[HOLD_SITUATION:].tolist()
-    held = tuple((tid, code) for tid, code, f in zip(ids, situations, hold_situation, strict=True) if f)
-    held_stages = tuple((tid, s) for tid, s, f in zip(ids, stages, hold_stage, strict=True) if f)
+    held = tuple(compress(zip(ids, situations, strict=True), hold_situation))
+    held_stages = tuple(compress(zip(ids, stages, strict=True), hold_stage))
     # a change from the offsets in force, the return to the route at an inactive plan included (the hold time then
     # runs from the return, so a new maneuver does not follow it within hold_s unless collision-grade)
     chosen_offset, chosen_factor = float(offsets[chosen]), float(factors[chosen])
     changed = chosen_offset != memory.course_offset_rad or chosen_factor != memory.speed_factor
     memory_out = PlannerMemory(chosen_offset, chosen_factor, held, held_stages,
                                observation.time_s if changed else memory_in.changed_at_s,
-                               tuple(tid for tid, f in zip(ids, out[STAYS_IN_PLAY].tolist(), strict=True) if f),
-                               tuple(tid for tid, f in zip(ids, stays_passed, strict=True) if f))
+                               tuple(compress(ids, out[STAYS_IN_PLAY].tolist())), tuple(compress(ids, stays_passed)))
     return PlanResult(
         observation=observation, params=params, active=active, assessed=assessed, hazard_only=out[HAZARD_ONLY],
         stand_on_stage=codes[STAGE], costed_stand_on_stage=costed_stage, course_ref_rad=float(course_ref_rad),
