@@ -14,7 +14,7 @@ from colav_explain.sim.state import kernel_array
 
 def cpa_kernel(nodes, basis, first, step_s, time_s, targets_north_m, targets_east_m, targets_vn_mps, targets_ve_mps,
                targets_course_rad, own_course_rad, safe_distance_m, counted, k_coll, p_exponent, q_exponent,
-               speed_floor_mps=0.0, tail_s=0.0):
+               speed_floor_mps=0.0, tail_s=0.0, detect=False):
     """``cpa_and_hazard`` of every candidate × target: the (7, k, i) values, the (k, i) side and ahead blocks."""
     n_cand, n_targets = nodes.shape[2], len(targets_north_m)
     out, side, ahead = (np.full((7, n_cand, n_targets), -1.0), np.full((n_cand, n_targets), 7, dtype=np.int64),
@@ -24,6 +24,6 @@ def cpa_kernel(nodes, basis, first, step_s, time_s, targets_north_m, targets_eas
                    f64(targets_north_m), f64(targets_east_m), f64(targets_vn_mps), f64(targets_ve_mps),
                    f64(targets_course_rad), float(own_course_rad), f64(safe_distance_m),
                    kernel_array(counted, np.bool_), float(k_coll), float(p_exponent), float(q_exponent),
-                   float(speed_floor_mps), float(tail_s), kernel_array(np.ones(n_targets, dtype=bool), np.bool_), out,
-                   side, ahead)
+                   float(speed_floor_mps), float(tail_s), kernel_array(np.ones(n_targets, dtype=bool), np.bool_),
+                   bool(detect), out, side, ahead)
     return out, side, ahead

@@ -19,7 +19,7 @@ from cpa_call import cpa_kernel
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from colav_explain.planner.cpa import _own_boxes, _target_boxes
+from colav_explain.planner.cpa import CPA_M, HAZARD, HAZARD_TIME_S, TAIL_HAZARD, TCPA_S, _own_boxes, _target_boxes
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.prediction import _hermite_basis, hermite_samples, node_count, predict_own
 
@@ -171,6 +171,26 @@ def test_pruned_kernel_is_the_brute_force_over_every_sample_bit_for_bit(case, ex
     args = (tn, te, tvn, tve, course, 0.3, safe, counted, 0.5, p, q, floor, tail_s)
     got = cpa_kernel(nodes, basis, first, step, time_s, *args)
     assert_same(got, brute_force(samples, time_s, *args))
+
+
+@settings(max_examples=200, deadline=None)
+@given(encounters(), st.sampled_from([0.0, 120.0]))
+def test_detection_stops_each_column_at_its_first_hazard_and_measures_the_rest_in_full(case, tail_s):
+    # the planner's first pass over the targets not assessed asks only whether some candidate has a hazard
+    step, nodes, basis, first, time_s, _, tn, te, tvn, tve, course, safe, counted = case
+    args = (tn, te, tvn, tve, course, 0.3, safe, counted, 0.5, 0.5, 4.0, 1.0, tail_s)
+    full = cpa_kernel(nodes, basis, first, step, time_s, *args)
+    values, side, ahead = cpa_kernel(nodes, basis, first, step, time_s, *args, detect=True)
+    hazard = full[0][HAZARD] > 0.0
+    for i in range(hazard.shape[1]):
+        stop = int(np.argmax(hazard[:, i])) + 1 if hazard[:, i].any() else hazard.shape[0]
+        np.testing.assert_array_equal(values[:, :stop, i], full[0][:, :stop, i])  # measured, as in full
+        np.testing.assert_array_equal(side[:stop, i], full[1][:stop, i])
+        np.testing.assert_array_equal(ahead[:stop, i], full[2][:stop, i])
+        rest = values[:, stop:, i]  # filled, not measured
+        assert np.all(rest[[HAZARD, TAIL_HAZARD]] == 0.0) and np.all(np.isnan(rest[[CPA_M, TCPA_S, HAZARD_TIME_S]]))
+        assert not side[stop:, i].any() and not ahead[stop:, i].any()
+        assert (values[HAZARD, :, i] > 0.0).any() == hazard[:, i].any()
 
 
 def test_a_tie_across_two_intervals_takes_the_first_sample():

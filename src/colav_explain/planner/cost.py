@@ -183,12 +183,12 @@ def _measure_kernel(nodes: Array, basis: Array, first: NDArray[np.int64], step_s
                     speed_floor_mps: float, tail_s: float, situation: NDArray[np.int64], relative_bearing_rad: Array,
                     aspect_rad: Array, assessed: NDArray[np.bool_], stand_on_stage: NDArray[np.int64],
                     contact_m: Array, course_offsets_rad: Array, maneuvering: NDArray[np.bool_], band: float,
-                    columns: NDArray[np.bool_], values: Array, side: NDArray[np.int64], ahead: NDArray[np.bool_],
-                    codes: NDArray[np.int64]) -> None:
+                    columns: NDArray[np.bool_], detect: bool, values: Array, side: NDArray[np.int64],
+                    ahead: NDArray[np.bool_], codes: NDArray[np.int64]) -> None:
     """``cpa_and_hazard`` then ``_rules`` in one call, for the targets ``columns`` selects, into their columns."""
     cpa_and_hazard(nodes, basis, first, step_s, time_s, targets_north_m, targets_east_m, targets_vn_mps,
                    targets_ve_mps, targets_course_rad, own_course_rad, safe_distance_m, counted, k_coll, p_exponent,
-                   q_exponent, speed_floor_mps, tail_s, columns, values, side, ahead)
+                   q_exponent, speed_floor_mps, tail_s, columns, detect, values, side, ahead)
     _rules(values[CPA_M], side, ahead, values[ASPECT_RAD], situation, relative_bearing_rad, aspect_rad, assessed,
            stand_on_stage, contact_m, course_offsets_rad, maneuvering, band, columns, codes)
 
@@ -197,7 +197,8 @@ def measure(blocks: MeasureBlocks, columns: NDArray[np.bool_], pred: OwnPredicti
             targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array, targets_course_rad: Array,
             safe_distance_m: Array, contact_m: Array, relevant: NDArray[np.bool_], encounter: enc.Encounter,
             own_course_rad: float, course_offsets_rad: Array, params: SbmpcParams, assessed: NDArray[np.bool_],
-            stand_on_stage: NDArray[np.int64], maneuvering: NDArray[np.bool_], speed_ref_mps: float = 0.0) -> None:
+            stand_on_stage: NDArray[np.int64], maneuvering: NDArray[np.bool_], speed_ref_mps: float,
+            detect: bool) -> None:
     """Evaluate CPA, passing geometry, hazard, violations and transitions for every candidate × target.
 
     Only the targets ``columns`` selects, into their columns of ``blocks`` (:func:`measure_blocks`); the others are
@@ -206,7 +207,8 @@ def measure(blocks: MeasureBlocks, columns: NDArray[np.bool_], pred: OwnPredicti
     counted in the hazard (every target); ``assessed`` the COLREG-assessed ones, whose violations and
     transitions are judged for every candidate whatever its own CPA; ``stand_on_stage`` is the Rule 17 stage
     per target and ``maneuvering`` (k,) marks the candidates that leave the autopilot's references.
-    ``speed_ref_mps`` is the floor of the relative speed in C (the autopilot's speed reference).
+    ``speed_ref_mps`` is the floor of the relative speed in C (the autopilot's speed reference). ``detect`` asks only
+    whether each target has a hazard for some candidate (``cpa.cpa_and_hazard``): a column stops at the first one.
 
     A step of :func:`sbmpc.plan`, called twice per plan at most: it takes the planner's arrays as they are, read-only
     and C-contiguous (``sim.state.kernel_array``), unconverted, so that each call costs no conversion.
@@ -218,7 +220,8 @@ def measure(blocks: MeasureBlocks, columns: NDArray[np.bool_], pred: OwnPredicti
         targets_vn_mps, targets_ve_mps, targets_course_rad, float(own_course_rad), safe_distance_m, relevant,
         float(params.k_coll), float(params.p_exponent), float(params.q_exponent), float(speed_ref_mps),
         float(params.horizon_s), encounter.situation, encounter.relative_bearing_rad, encounter.aspect_rad, assessed,
-        stand_on_stage, contact_m, course_offsets_rad, maneuvering, float(params.side_deadband_rad), columns, *blocks)
+        stand_on_stage, contact_m, course_offsets_rad, maneuvering, float(params.side_deadband_rad), columns,
+        bool(detect), *blocks)
 
 
 def measures(blocks: MeasureBlocks, judged: Array, codes: NDArray[np.int64]) -> Measures:

@@ -124,13 +124,21 @@ def _hazard_run(tn: Array, te: Array, own: tuple[Array, Array, Array, Array], ti
         sample_value[0] = 0.0
 
 
+@njit(cache=True, inline="always")
+def _unmeasured(out: Array, side: NDArray[np.int64], ahead: NDArray[np.bool_], k: int, i: int) -> None:
+    """The filler of an entry ``detect`` does not measure: CPA, times and aspect nan, hazards 0, side 0, not ahead."""
+    for r in range(7):
+        out[r, k, i] = 0.0 if r in (HAZARD, TAIL_HAZARD) else np.nan
+    side[k, i], ahead[k, i] = 0, False
+
+
 @njit(cache=True, error_model="numpy")
 def cpa_and_hazard(nodes: Array, basis: Array, first: NDArray[np.int64], step_s: float, time_s: Array,
                    targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
                    targets_course_rad: Array, own_course_rad: float, safe_distance_m: Array,
                    counted: NDArray[np.bool_], k_coll: float, p_exponent: float, q_exponent: float,
-                   speed_floor_mps: float, tail_s: float,
-                   measured: NDArray[np.bool_], out: Array, side: NDArray[np.int64], ahead: NDArray[np.bool_]) -> None:
+                   speed_floor_mps: float, tail_s: float, measured: NDArray[np.bool_], detect: bool, out: Array,
+                   side: NDArray[np.int64], ahead: NDArray[np.bool_]) -> None:
     """CPA, passing geometry and hazard of every candidate (k) × target (i).
 
     Writes the (7, k, i) values block ``out``, its rows named by the constants above: the CPA distance (m) and time
@@ -144,6 +152,12 @@ def cpa_and_hazard(nodes: Array, basis: Array, first: NDArray[np.int64], step_s:
     ``speed_floor_mps`` (a close pass while overtaking is no safer). Every result is that of the same evaluation
     over all the samples (module docstring). ``measured`` selects the targets evaluated, whose columns are written;
     the others' are left as they are (each target's columns depend on that target alone).
+
+    ``detect``: only whether each target has a hazard (C·R > 0 within the horizon) for some candidate is asked, so a
+    target's column stops at the first candidate with one; the later candidates' entries of that column are filled
+    (CPA, times and aspect nan, hazards 0, side 0, not ahead), not measured. The planner's first pass over the
+    targets not assessed: a hazard there holds the maneuver, and then every column is measured again in full on a
+    second rollout; with none, no column stopped and every value is the full evaluation's.
     """
     floor2 = speed_floor_mps * speed_floor_mps
     n_cand, n_targets, n_j = nodes.shape[2], targets_north_m.shape[0], time_s.shape[0]
@@ -172,7 +186,16 @@ def cpa_and_hazard(nodes: Array, basis: Array, first: NDArray[np.int64], step_s:
     bound = np.empty(n_intervals)
     bound_bits = bound.view(np.int64)  # bounds ≥ 0: their bit patterns order as the values do (minima vectorise)
     visit = np.empty(n_intervals + 2, dtype=np.int64)
+    found = np.zeros(n_targets, dtype=np.bool_)  # ``detect``: the targets with a hazard at an earlier candidate
+    n_open = 0  # the targets measured and not found
+    for i in range(n_targets):
+        n_open += measured[i]
     for k in range(n_cand):
+        if n_open == 0:  # (``detect``: every target measured has its hazard; the rest of the columns is filled)
+            for i in range(n_targets):
+                if measured[i]:
+                    _unmeasured(out, side, ahead, k, i)
+            continue
         if k % _BLOCK == 0:  # the next _BLOCK candidates' nodes: one cache line (and page) of each row × node of
             for q in range(4):  # ``nodes`` (the last candidate repeated past the end)
                 for c in range(n_nodes):
@@ -183,6 +206,9 @@ def cpa_and_hazard(nodes: Array, basis: Array, first: NDArray[np.int64], step_s:
         done[:] = False
         for i in range(n_targets):
             if not measured[i]:
+                continue
+            if found[i]:
+                _unmeasured(out, side, ahead, k, i)
                 continue
             tvn, tve = targets_vn_mps[i], targets_ve_mps[i]
             tn, te = targets_north_m[i], targets_east_m[i]
@@ -296,3 +322,5 @@ def cpa_and_hazard(nodes: Array, basis: Array, first: NDArray[np.int64], step_s:
             out[2, k, i] = wrap_kernel(np.arctan2(-rel_e, -rel_n) - targets_course_rad[i])
             if top > 0.0:
                 out[3, k, i], out[4, k, i] = top, time_s[top_j]
+                if detect:
+                    found[i], n_open = True, n_open - 1

@@ -634,9 +634,10 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     n_assessed = int(np.count_nonzero(assessed))  # cheaper than a numpy reduction
     rest = everyone if tg.count else None
     if n_assessed < tg.count:
-        # hazard-only targets also hold the maneuver until they are passed: their columns first, then either the
-        # rollout again with them and every column, or the assessed targets' columns of this rollout
-        costs.measure(blocks, kernel_array(~assessed, np.bool_), pred, *inputs)
+        # hazard-only targets also hold the maneuver until they are passed: their columns first (each stops at its
+        # first candidate with a hazard, ``detect``), then either the rollout again with them and every column, or
+        # the assessed targets' columns of this rollout (no column stopped: those measured are complete)
+        costs.measure(blocks, kernel_array(~assessed, np.bool_), pred, *inputs, True)
         again, answered = _answering(blocks[0], assessed, flags[HELD_IN_PLAY])
         if again:
             pred = rollout(own.north_m, own.east_m, own.course_rad, own.speed_mps, leg, own.route, own.model, offsets,
@@ -644,7 +645,7 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
         else:
             rest = assessed if n_assessed else None
     if rest is not None:
-        costs.measure(blocks, rest, pred, *inputs)
+        costs.measure(blocks, rest, pred, *inputs, False)
     chosen, active, out, costed_stage, judged, rules, terms = _decide_kernel(
         *blocks, codes, values, flags, offsets, factors, maneuvering, keep, float(memory.course_offset_rad),
         float(memory.speed_factor), recent, weights)
