@@ -1,7 +1,8 @@
 """``colav-explain bench``: planner, closed-loop and explanation timings, and the cold start of a fresh process.
 
 Every case reports CPU time of the calling thread (``time.thread_time``) and wall time (``time.perf_counter``)
-per call: median, 10th and 90th percentile over the repeats. The planner cases mirror the reference timing of
+per call: median, 10th and 90th percentile over the repeats, the cases' calls interleaved in rounds
+(:func:`time_interleaved`). The planner cases mirror the reference timing of
 colav-simulator's Python SB-MPC (``shared/reference/sbmpc.md`` §12): own ship at the origin heading north at
 7 m/s; (a) one head-on target at (900, 0) m with velocity (−7, 0) m/s; (b) four targets; our horizon is 600
 samples (300 s at 0.5 s), ten times the reference's 60. A dense decision space (201 course offsets × 5 speed
@@ -161,18 +162,39 @@ def kernel_cache_use() -> tuple[int, int]:
             sum(sum(k.stats.cache_misses.values()) for k in kernels.values()))
 
 
-def time_calls(name: str, fn: Callable[[], object], repeats: int, warmup: int = 3) -> Timing:
-    """Time ``repeats`` calls of ``fn`` after ``warmup`` untimed ones."""
-    for _ in range(warmup):
-        fn()
-    cpu, wall = [], []
-    for _ in range(repeats):
-        c0, w0 = time.thread_time(), time.perf_counter()
-        fn()
-        c1, w1 = time.thread_time(), time.perf_counter()
-        cpu.append(c1 - c0)
-        wall.append(w1 - w0)
-    return Timing(name, repeats, _spread(cpu), _spread(wall))
+@dataclass(frozen=True, slots=True)
+class Case:
+    """A benchmark case before it is timed: ``repeats`` timed calls of ``fn`` after ``warmup`` untimed ones."""
+
+    name: str
+    fn: Callable[[], object]
+    repeats: int
+    warmup: int = 3
+
+
+def time_interleaved(cases: list[Case]) -> list[Timing]:
+    """Time the cases' calls in rounds, each case's calls spread evenly over the rounds, after every warm-up.
+
+    The machine is shared and its speed changes within a minute: interleaved, a slow spell falls on every case
+    alike instead of on the one whose block of calls it met, so the figures of one run compare with each other.
+    Round r of R (R the largest ``repeats``) times ⌊(r + 1) n / R⌋ − ⌊r n / R⌋ calls of a case of n repeats: every
+    case gets exactly its n calls.
+    """
+    for case in cases:
+        for _ in range(case.warmup):
+            case.fn()
+    rounds = max(case.repeats for case in cases)
+    samples: list[tuple[list[float], list[float]]] = [([], []) for _ in cases]
+    for r in range(rounds):
+        for case, (cpu, wall) in zip(cases, samples, strict=True):
+            for _ in range((r + 1) * case.repeats // rounds - r * case.repeats // rounds):
+                c0, w0 = time.thread_time(), time.perf_counter()
+                case.fn()
+                c1, w1 = time.thread_time(), time.perf_counter()
+                cpu.append(c1 - c0)
+                wall.append(w1 - w0)
+    return [Timing(case.name, case.repeats, _spread(cpu), _spread(wall))
+            for case, (cpu, wall) in zip(cases, samples, strict=True)]
 
 
 def _subprocess(args: list[str], cache_dir: str | None) -> tuple[float, float, str]:
@@ -236,27 +258,27 @@ def run_benchmarks(repeats: int = 50, cold_repeats: int = 3) -> dict[str, Any]:
     """Run every benchmark; a JSON-ready report (see :func:`format_report`)."""
     params = SbmpcParams()
     load_before = os.getloadavg()[0]
-    cases = [time_calls(f"plan(), {name}", partial(plan, bench_observation(n), NOMINAL_MEMORY, params), repeats)
+    cases = [Case(f"plan(), {name}", partial(plan, bench_observation(n), NOMINAL_MEMORY, params), repeats)
              for n, name in ((1, "1 target (head-on)"), (4, "4 targets"))]
     dense = bench_observation(10)
     n_dense = len(_DENSE_PARAMS.course_offsets_rad) * len(_DENSE_PARAMS.speed_factors)
-    cases.append(time_calls(f"plan(), {n_dense} candidates x 10 targets",
-                            partial(plan, dense, NOMINAL_MEMORY, _DENSE_PARAMS), max(repeats // 5, 3), warmup=1))
+    cases.append(Case(f"plan(), {n_dense} candidates x 10 targets", partial(plan, dense, NOMINAL_MEMORY, _DENSE_PARAMS),
+                      max(repeats // 5, 3), warmup=1))
     scenario = load("trial-4-crossing-give-way-and-stand-on")
     small = max(repeats // 10, 3)
     run = run_scenario(scenario)
-    cases.append(time_calls(f"whole run of {scenario.id} ({scenario.duration_s:g} s, {len(run.plans)} plans)",
-                            lambda: run_scenario(scenario), small, warmup=1))
+    cases.append(Case(f"whole run of {scenario.id} ({scenario.duration_s:g} s, {len(run.plans)} plans)",
+                      lambda: run_scenario(scenario), small, warmup=1))
     point = explain_run(run, at_time_s=0.0)
-    cases.append(time_calls(f"one explanation of {scenario.id} from t = 0 (look-ahead to t = "
-                            f"{point.decision_time_s:g} s, both foils)", lambda: explain_run(run, at_time_s=0.0),
-                            small, warmup=1))
+    cases.append(Case(f"one explanation of {scenario.id} from t = 0 (look-ahead to t = {point.decision_time_s:g} s, "
+                      "both foils)", lambda: explain_run(run, at_time_s=0.0), small, warmup=1))
+    timings = time_interleaved(cases)
     return {
         "setup": {"candidates": len(params.course_offsets_rad) * len(params.speed_factors),
                   "samples": params.n_samples, "sample_step_s": params.sample_step_s,
                   "prediction_step_s": params.prediction_step_s, "python": sys.version.split()[0],
                   "numpy": numpy.__version__, "numba": numba.__version__, "cpus": os.cpu_count()},
-        "cases": [c.to_dict() for c in cases],
+        "cases": [t.to_dict() for t in timings],
         "cold_start": cold_start(cold_repeats) if cold_repeats > 0 else None,
         "load_average_1min": {"start": load_before, "end": os.getloadavg()[0]},
     }
