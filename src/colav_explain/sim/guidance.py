@@ -80,8 +80,6 @@ class RouteGeometry:
         return int(self.legs.shape[0])
 
 
-# The one-ship kernels are inlined into their callers (numba ``inline="always"``): a call that passes an array
-# costs reference counting, which at ~10⁴ calls per plan outweighed the arithmetic.
 _ATAN_P = (-8.750608600031904122785e-1, -1.615753718733365076637e1, -7.500855792314704667340e1,
            -1.228866684490136173410e2, -6.485021904942025371773e1)
 _ATAN_Q = (2.485846490142306297962e1, 1.650270098316988542046e2, 4.328810604912902668951e2,
@@ -115,6 +113,8 @@ def atan_kernel(x: float) -> float:
     return math.copysign(base + ((t * (z * num / den) + t) + low), x)
 
 
+# The one-ship kernels are inlined into their callers (numba ``inline="always"``): a call that passes an array
+# costs reference counting, which at ~10⁴ calls per plan outweighed the arithmetic.
 @njit(cache=True, inline="always")
 def cross_track(dn_m: float, de_m: float, cos_leg: float, sin_leg: float) -> float:
     """Cross-track error e (m) of a ship (dn, de) (m) from its leg's start, on a leg of direction (cos α, sin α)."""
