@@ -123,8 +123,9 @@ def test_a_fresh_process_runs_one_version_of_each_kernel_plan_calls():
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(HERE), os.environ.get("PYTHONPATH", "")])}
     done = subprocess.run([sys.executable, "-c", _FRESH], env=env, capture_output=True, text=True, check=True)
     counts = json.loads(done.stdout)
-    assert counts["colav_explain.planner.prediction._nodes"] == 1  # both rollouts: one kernel, one version
-    assert counts["colav_explain.planner.cost._measure_kernel"] == 1  # both measures of a plan
-    assert counts["colav_explain.planner.sbmpc._decide_kernel"] == 1
+    assert counts["colav_explain.planner.sbmpc._plan_kernel"] == 1  # every plan, whoever built its arrays
+    # predict_own from Python and both rollouts of a plan inside it: one version (the kernels only the plan's compiled
+    # step calls are linked into it, and count no version of their own when it comes from the on-disk cache)
+    assert counts["colav_explain.planner.prediction.rollout_kernel"] == 1
     several = {name for name, n in counts.items() if n > 1}
     assert {name.rsplit(".", 1)[1] for name in several} <= SMALL_CALLEES, several

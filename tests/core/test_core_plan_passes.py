@@ -1,9 +1,13 @@
-"""``plan()`` measures each target's columns once: the targets not assessed first, the rest only as needed.
+"""``plan()`` measures the targets not assessed first and the rest only as needed, with the result of full passes.
 
-The truth is the planner as it was before: after each rollout every candidate × target is measured (the CPA kernel
-and the rules called directly), the targets that hold the maneuver are found from those full measures (the rule of
-``_decide_kernel`` step 1 written here in numpy), the rollout and the full measures run again when some of them are
-not assessed, and the decision is made on the last measures. ``plan()`` must give the same result bit for bit.
+Its one compiled step (``sbmpc._plan_kernel``) measures the columns of the targets not assessed first, each stopping at
+its first hazard, then either rolls out again and measures every column, or measures the assessed targets' columns of
+the first rollout. The truth is the planner as it was before: after each rollout every candidate × target is measured
+(the CPA kernel and the rules called directly), the targets that hold the maneuver are found from those full measures
+(the rule of ``_decide_kernel`` step 1 written here in numpy), the rollout and the full measures run again when some
+of them are not assessed, and the decision is made on the last measures. ``plan()`` must give the same result bit for
+bit. The kernels are called with the array types the compiled step hands them (``sim.state.inner_array`` for those
+it computes), so that each stays one version.
 """
 
 from __future__ import annotations
@@ -30,7 +34,7 @@ from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.prediction import OwnPrediction, predict_own, predict_targets
 from colav_explain.scenario.generate import KINDS, generate
 from colav_explain.scenario.io import parse_scenario
-from colav_explain.sim.state import Observation
+from colav_explain.sim.state import Observation, inner_array, kernel_array
 
 
 def full_measures(pred: OwnPrediction, observation: Observation, values, codes, flags, offsets, maneuvering,
@@ -39,7 +43,8 @@ def full_measures(pred: OwnPrediction, observation: Observation, values, codes, 
     own, tg = observation.own, observation.targets
     n = tg.count
     everyone = np.ones(n, dtype=bool)
-    tn, te = predict_targets(tg.north_m, tg.east_m, values[sbmpc.VN], values[sbmpc.VE], pred.time_s)
+    tn, te = predict_targets(kernel_array(tg.north_m), kernel_array(tg.east_m), inner_array(values[sbmpc.VN]),
+                             inner_array(values[sbmpc.VE]), pred.time_s)
     got, side, ahead = cpa_kernel(pred.nodes, pred.basis, pred.first_sample, pred.step_s, pred.time_s, tn, te,
                                   values[sbmpc.VN], values[sbmpc.VE], tg.course_rad, own.course_rad,
                                   values[sbmpc.SAFE], everyone, params.k_coll, params.p_exponent, params.q_exponent,
@@ -54,7 +59,7 @@ def full_measures(pred: OwnPrediction, observation: Observation, values, codes, 
 def two_full_passes(observation: Observation, memory: sbmpc.PlannerMemory, params: SbmpcParams):
     """The planner's passes as before: the full measures after each rollout, then the decision on the last."""
     own, tg = observation.own, observation.targets
-    limits, weights = sbmpc._packed(params)
+    limits, weights, _ = sbmpc._packed(params)
     codes, values, flags, _, leg, _ = sbmpc._assess(observation, sbmpc._memory_rows(memory, tg.ids), limits)
     offsets, factors, _, keep, maneuvering = sbmpc._candidates(params.course_offsets_rad, params.speed_factors,
                                                                memory.course_offset_rad, memory.speed_factor)
@@ -76,31 +81,17 @@ def two_full_passes(observation: Observation, memory: sbmpc.PlannerMemory, param
         pred = rollout(assessed | hazards, pred)
         measured = full_measures(pred, observation, values, codes, flags, offsets, maneuvering, params)
     got, side, ahead, rules = measured
-    decision = sbmpc._decide_kernel(got, side, ahead, rules, codes, values, flags, offsets, factors, maneuvering, keep,
+    decision = sbmpc._decide_kernel(got, side, ahead, rules, inner_array(codes, np.int64), inner_array(values),
+                                    inner_array(flags, np.bool_), offsets, factors, maneuvering, keep,
                                     float(memory.course_offset_rad), float(memory.speed_factor),
                                     sbmpc._recent_change(observation, memory, params), weights)
     return again, pred, measured, decision
 
 
-class Spy:
-    """Records which columns ``cost.measure`` fills, for which prediction."""
-
-    def __init__(self, monkeypatch: pytest.MonkeyPatch) -> None:
-        self.calls: list[tuple[OwnPrediction, np.ndarray]] = []
-        real = costs.measure
-
-        def spy(blocks, columns, pred, *rest):
-            self.calls.append((pred, np.array(columns, dtype=bool)))
-            return real(blocks, columns, pred, *rest)
-
-        monkeypatch.setattr(costs, "measure", spy)
-
-
-def check(observation: Observation, memory: sbmpc.PlannerMemory, params: SbmpcParams, spy: Spy) -> bool:
-    """``plan()`` against :func:`two_full_passes`, and each column measured once; returns ``again``."""
+def check(observation: Observation, memory: sbmpc.PlannerMemory, params: SbmpcParams) -> bool:
+    """``plan()`` against :func:`two_full_passes`, bit for bit; returns ``again``."""
     again, pred, (got, side, ahead, _), decision = two_full_passes(observation, memory, params)
     chosen, _, out, _, judged, judged_rules, terms = decision
-    spy.calls.clear()
     result = sbmpc.plan(observation, memory, params)
     np.testing.assert_array_equal(result.prediction.nodes, pred.nodes)
     np.testing.assert_array_equal(result.prediction.return_time_s, pred.return_time_s)
@@ -115,33 +106,20 @@ def check(observation: Observation, memory: sbmpc.PlannerMemory, params: SbmpcPa
     np.testing.assert_array_equal(result.total_cost, terms[7])
     np.testing.assert_array_equal(result.hazard_only, out[sbmpc.HAZARD_ONLY])
     assert result.chosen_index == chosen
-    # the passes: the columns of the targets not assessed first, then every column of a second rollout, or the
-    # assessed targets' columns of the first; one call when every target is assessed
-    assessed, n = result.assessed, observation.targets.count
-    calls = [(p is result.prediction, columns.tolist()) for p, columns in spy.calls]
-    if n == 0:
-        assert calls == []
-    elif assessed.all():
-        assert calls == [(True, [True] * n)]
-    elif again:
-        assert calls == [(False, (~assessed).tolist()), (True, [True] * n)]
-    else:
-        assert calls == [(True, (~assessed).tolist())] + ([(True, assessed.tolist())] if assessed.any() else [])
     return again
 
 
-def test_hazard_only_targets_roll_out_again_and_are_measured_in_full_once(monkeypatch):
-    # the bench's ten targets: seven assessed, three hazard-only that hold the maneuver too
-    spy = Spy(monkeypatch)
+def test_hazard_only_targets_roll_out_again_and_are_measured_in_full():
+    # the bench's ten targets: seven assessed, three not assessed whose hazards hold the maneuver too
     observation = bench_observation(10)
-    assert check(observation, sbmpc.NOMINAL_MEMORY, SbmpcParams(), spy)
-    assert len(spy.calls) == 2 and spy.calls[0][1].sum() == 3
+    assert check(observation, sbmpc.NOMINAL_MEMORY, SbmpcParams())
+    result = sbmpc.plan(observation, sbmpc.NOMINAL_MEMORY, SbmpcParams())
+    assert int(np.count_nonzero(~result.assessed)) == 3 and result.prediction.answered.all()
 
 
 @pytest.mark.parametrize("n_targets", [1, 4])
-def test_every_target_assessed_measures_once(monkeypatch, n_targets):
-    spy = Spy(monkeypatch)
-    assert not check(bench_observation(n_targets), sbmpc.NOMINAL_MEMORY, SbmpcParams(), spy)
+def test_every_target_assessed_plans_as_one_full_pass(n_targets):
+    assert not check(bench_observation(n_targets), sbmpc.NOMINAL_MEMORY, SbmpcParams())
 
 
 @settings(max_examples=8, deadline=None)
@@ -149,21 +127,18 @@ def test_every_target_assessed_measures_once(monkeypatch, n_targets):
 def test_generated_runs_plan_as_with_two_full_measures(kind, vessel, seed):
     scenario = parse_scenario(generate(kind, 1, seed, vessel)[0], "<generated>")
     run = run_scenario(scenario)
-    with pytest.MonkeyPatch.context() as monkeypatch:
-        spy = Spy(monkeypatch)
-        for state, result in zip(run.states, run.plans, strict=True):
-            check(result.observation, state.memory, run.params, spy)
+    for state, result in zip(run.states, run.plans, strict=True):
+        check(result.observation, state.memory, run.params)
 
 
-def test_generated_runs_meet_every_case(monkeypatch):
+def test_generated_runs_meet_every_case():
     # over fixed generated encounters: plans with every target assessed, with targets not assessed and no second
     # rollout, and with hazard-only targets that make the rollout run again
-    spy = Spy(monkeypatch)
     seen = set()
     for vessel in ("telemetron", "ferry"):
         for doc in generate("multi", 3, 9, vessel):
             run = run_scenario(parse_scenario(doc, "<generated>"))
             for state, result in zip(run.states, run.plans, strict=True):
-                again = check(result.observation, state.memory, run.params, spy)
+                again = check(result.observation, state.memory, run.params)
                 seen.add("all assessed" if result.assessed.all() else "again" if again else "once")
     assert seen == {"all assessed", "once", "again"}

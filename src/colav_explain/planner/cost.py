@@ -41,7 +41,6 @@ from colav_explain.planner.cpa import (
     cpa_and_hazard,
 )
 from colav_explain.planner.params import SbmpcParams
-from colav_explain.planner.prediction import OwnPrediction
 from colav_explain.sim.state import kernel_array
 
 Array = NDArray[np.float64]
@@ -163,20 +162,8 @@ def _rules(cpa: Array, side: NDArray[np.int64], crosses_ahead: NDArray[np.bool_]
             transition[k, i] = t
 
 
-MeasureBlocks = tuple[Array, NDArray[np.int64], NDArray[np.bool_], NDArray[np.int64]]
-"""The blocks :func:`measure` fills: (7, k, i) values (rows ``cpa.CPA_M`` …), (k, i) side and ahead, (2, k, i) the
-violation and transition codes."""
-
-
-def measure_blocks(n_candidates: int, n_targets: int) -> MeasureBlocks:
-    """Unset blocks for :func:`measure` to fill, column by column (:func:`measures` then freezes them)."""
-    shape = (n_candidates, n_targets)
-    return (np.empty((7, *shape)), np.empty(shape, dtype=np.int64), np.empty(shape, dtype=np.bool_),
-            np.empty((2, *shape), dtype=np.int64))
-
-
 @njit(cache=True)
-def _measure_kernel(nodes: Array, basis: Array, first: NDArray[np.int64], step_s: float, time_s: Array,
+def measure_kernel(nodes: Array, basis: Array, first: NDArray[np.int64], step_s: float, time_s: Array,
                     targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
                     targets_course_rad: Array, own_course_rad: float, safe_distance_m: Array,
                     counted: NDArray[np.bool_], k_coll: float, p_exponent: float, q_exponent: float,
@@ -193,44 +180,15 @@ def _measure_kernel(nodes: Array, basis: Array, first: NDArray[np.int64], step_s
            stand_on_stage, contact_m, course_offsets_rad, maneuvering, band, columns, codes)
 
 
-def measure(blocks: MeasureBlocks, columns: NDArray[np.bool_], pred: OwnPrediction, targets_north_m: Array,
-            targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array, targets_course_rad: Array,
-            safe_distance_m: Array, contact_m: Array, relevant: NDArray[np.bool_], encounter: enc.Encounter,
-            own_course_rad: float, course_offsets_rad: Array, params: SbmpcParams, assessed: NDArray[np.bool_],
-            stand_on_stage: NDArray[np.int64], maneuvering: NDArray[np.bool_], speed_ref_mps: float,
-            detect: bool) -> None:
-    """Evaluate CPA, passing geometry, hazard, violations and transitions for every candidate × target.
+def measures(blocks: tuple[Array, NDArray[np.int64], NDArray[np.bool_]], judged: Array,
+             codes: NDArray[np.int64]) -> Measures:
+    """The filled blocks of :func:`measure_kernel`, made read-only, as :class:`Measures` (row views), judged.
 
-    Only the targets ``columns`` selects, into their columns of ``blocks`` (:func:`measure_blocks`); the others are
-    left as they are (each target's columns depend on that target alone, so the blocks can be filled in parts).
-    ``contact_m`` is the CPA below which the hulls touch ((L_own + L_i) / 2). ``relevant`` masks the targets
-    counted in the hazard (every target); ``assessed`` the COLREG-assessed ones, whose violations and
-    transitions are judged for every candidate whatever its own CPA; ``stand_on_stage`` is the Rule 17 stage
-    per target and ``maneuvering`` (k,) marks the candidates that leave the autopilot's references.
-    ``speed_ref_mps`` is the floor of the relative speed in C (the autopilot's speed reference). ``detect`` asks only
-    whether each target has a hazard for some candidate (``cpa.cpa_and_hazard``): a column stops at the first one.
-
-    A step of :func:`sbmpc.plan`, called twice per plan at most: it takes the planner's arrays as they are, read-only
-    and C-contiguous (``sim.state.kernel_array``), unconverted, so that each call costs no conversion.
+    ``blocks`` the (7, k, i) values (rows ``cpa.CPA_M`` …) and the (k, i) side and ahead blocks; ``judged`` (2, k, i)
+    the hazards the costs count and their times, ``codes`` (2, k, i) the violation and transition codes judged anew
+    (the planner's decision: the tails, Rule 17(a)(i)).
     """
-    # CPA along each prediction, passing geometry at CPA and hazard C R of the relevant targets (planner.cpa), then
-    # the rules: one compiled call
-    _measure_kernel(
-        pred.nodes, pred.basis, pred.first_sample, pred.step_s, pred.time_s, targets_north_m, targets_east_m,
-        targets_vn_mps, targets_ve_mps, targets_course_rad, float(own_course_rad), safe_distance_m, relevant,
-        float(params.k_coll), float(params.p_exponent), float(params.q_exponent), float(speed_ref_mps),
-        float(params.horizon_s), encounter.situation, encounter.relative_bearing_rad, encounter.aspect_rad, assessed,
-        stand_on_stage, contact_m, course_offsets_rad, maneuvering, float(params.side_deadband_rad), columns,
-        bool(detect), *blocks)
-
-
-def measures(blocks: MeasureBlocks, judged: Array, codes: NDArray[np.int64]) -> Measures:
-    """The filled blocks of :func:`measure`, made read-only, as :class:`Measures` (row views), judged.
-
-    ``judged`` (2, k, i) the hazards the costs count and their times, ``codes`` (2, k, i) the violation and transition
-    codes judged anew (the planner's decision: the tails, Rule 17(a)(i)).
-    """
-    values, side, ahead, _ = frozen(*blocks)
+    values, side, ahead = frozen(*blocks)
     return Measures(cpa_m=values[CPA_M], tcpa_s=values[TCPA_S], side_at_cpa=side, crosses_ahead=ahead,
                     violation=codes[0], transition=codes[1], hazard=judged[0], hazard_time_s=judged[1],
                     tail_hazard=values[TAIL_HAZARD], tail_hazard_time_s=values[TAIL_TIME_S],

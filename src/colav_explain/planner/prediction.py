@@ -11,7 +11,7 @@ crossed its bow. Positions are sampled on the cost grid
 (``sample_step_s``) by cubic Hermite interpolation between the integration nodes, which uses each node's
 position and velocity; the prediction keeps the nodes and makes the samples only when they are read
 (:class:`OwnPrediction`): the planner's CPA kernel (``planner.cpa``) evaluates the few it needs itself.
-The rollout is one compiled kernel (numba) advancing the candidates in lock-step (:func:`_nodes`); it calls the
+The rollout is one compiled kernel (numba) advancing the candidates in lock-step (:func:`rollout_kernel`); it calls the
 simulator's own one-ship kernels (the parts of ``guide_kernel``, and ``rk4_turning``), so prediction and
 simulation share code.
 """
@@ -40,7 +40,7 @@ from colav_explain.sim.guidance import (
     los_angle,
     los_direction_from_cross,
 )
-from colav_explain.sim.state import kernel_array
+from colav_explain.sim.state import inner_array, kernel_array
 from colav_explain.sim.vessel_models import VesselModel, model_constants, rk4_turning, small_turns, wrap_free
 
 Array = NDArray[np.float64]
@@ -372,8 +372,8 @@ def _roll(nodes: Array, release: Array, lane: NDArray[np.int64], begin: NDArray[
 
 
 @njit(cache=True, error_model="numpy")
-def _nodes(north_m: float, east_m: float, course_rad: float, speed_mps: float, leg: int, n_nodes: int,
-           earlier_nodes: Array, earlier_return_time: Array, earlier_release: Array, legs: Array,
+def rollout_kernel(north_m: float, east_m: float, course_rad: float, speed_mps: float, leg: int, n_nodes: int,
+           earlier_nodes: Array, earlier_release: Array, legs: Array,
            lookahead_m: float, acceptance_radius_m: float, speed_ref_mps: float,
            constants: tuple[float, float, float, float, float], course_offsets_rad: Array, speed_factors: Array,
            targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
@@ -385,7 +385,7 @@ def _nodes(north_m: float, east_m: float, course_rad: float, speed_mps: float, l
     for a candidate never released (one block: each array a compiled call returns costs its boxing).
 
     Without an earlier rollout (``earlier_nodes`` of no candidate) every candidate starts at node 0 from the ship's
-    state. With one, for more answered targets (its nodes, return times and release states): a candidate it
+    state. With one, for more answered targets (its nodes and its releases block): a candidate it
     released at node c is rolled out again from its state there, held (it was held up to that node and its nodes up
     to it are the earlier ones, see :func:`predict_own`); the others are copied. One kernel for both, so that the
     rollout is compiled once.
@@ -400,13 +400,9 @@ def _nodes(north_m: float, east_m: float, course_rad: float, speed_mps: float, l
             start[0, k], start[1, k], start[2, k], start[3, k], start[4, k], start[5, k], start[6, k] = \
                 north_m, east_m, course_rad, np.cos(course_rad), np.sin(course_rad), speed_mps, leg
     else:
-        nodes, release = earlier_nodes.copy(), np.empty((6, n_cand))
-        for k in range(n_cand):
-            release[0, k] = earlier_return_time[k]
-            for r in range(5):
-                release[1 + r, k] = earlier_release[r, k]
-        released = np.flatnonzero(np.isfinite(earlier_return_time))
-        at = np.rint(earlier_return_time[released] / step_s).astype(np.int64)  # the node c of a return time c·h
+        nodes, release = earlier_nodes.copy(), earlier_release.copy()
+        released = np.flatnonzero(np.isfinite(release[0]))
+        at = np.rint(release[0][released] / step_s).astype(np.int64)  # the node c of a return time c·h
         order = np.argsort(at, kind="mergesort")
         lane, begin = released[order], at[order]
         n_run = lane.shape[0]
@@ -427,11 +423,6 @@ def _nodes(north_m: float, east_m: float, course_rad: float, speed_mps: float, l
     return nodes, release
 
 
-_NO_EARLIER: tuple[Array, Array, Array] = (kernel_array(np.empty((4, 0, 0))), kernel_array(np.empty(0)),
-                                             kernel_array(np.empty((5, 0))))
-"""What :func:`_nodes` takes for the earlier rollout when there is none."""
-
-
 def predict_own(north_m: float, east_m: float, course_rad: float, speed_mps: float, leg: int,
                 route: RouteGeometry, model: VesselModel, course_offsets_rad: Array, speed_factors: Array,
                 targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
@@ -448,38 +439,43 @@ def predict_own(north_m: float, east_m: float, course_rad: float, speed_mps: flo
     holds it here too), so up to that node the candidate was held in both rollouts and its nodes are the earlier
     ones; a candidate it never released is held throughout all the same. The result is the full rollout's, bit for
     bit (each candidate's rollout is independent of the others).
-    """
-    answered = kernel_array(np.ones(len(targets_north_m), dtype=np.bool_) if answered is None else answered, np.bool_)
-    return rollout(north_m, east_m, course_rad, speed_mps, leg, route, model, kernel_array(course_offsets_rad),
-                   kernel_array(speed_factors), kernel_array(targets_north_m), kernel_array(targets_east_m),
-                   kernel_array(targets_vn_mps), kernel_array(targets_ve_mps), kernel_array(safe_distance_m), params,
-                   answered, earlier)
 
-
-def rollout(north_m: float, east_m: float, course_rad: float, speed_mps: float, leg: int, route: RouteGeometry,
-            model: VesselModel, course_offsets_rad: Array, speed_factors: Array, targets_north_m: Array,
-            targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array, safe_distance_m: Array,
-            params: SbmpcParams, answered: NDArray[np.bool_], earlier: OwnPrediction | None = None) -> OwnPrediction:
-    """:func:`predict_own` for arrays that are the kernels' type already (``sim.state.kernel_array``), unconverted.
-
-    The planner's own path: its arrays are converted once per plan, not at each of its two rollouts.
+    The planner rolls out inside its one compiled step (``sbmpc._plan_kernel``); this is the same kernel called from
+    Python, with the arrays of the types that step hands it (``sim.state.inner_array`` for those it computes
+    itself), so that the rollout is compiled once.
     """
     h = params.prediction_step_s
-    time_s, basis, first, n_nodes = _sampling(float(h), float(params.sample_step_s), int(params.n_samples))
+    n_nodes = sampling(params)[3]
     legs, lookahead_m, acceptance_m = route.kernel_args()
-    before = _NO_EARLIER
+    answered = inner_array(np.ones(len(targets_north_m), dtype=np.bool_) if answered is None else answered, np.bool_)
+    earlier_nodes, earlier_release = inner_array(np.empty((4, 0, 0))), inner_array(np.empty((6, 0)))
     if earlier is not None and earlier.answered.any() and not (earlier.answered & ~answered).any():
-        before = (kernel_array(earlier.nodes), kernel_array(earlier.return_time_s), kernel_array(earlier.release_state))
-    earlier_nodes, earlier_return_time, earlier_release = before
-    nodes, release = _nodes(float(north_m), float(east_m), float(course_rad), float(speed_mps), int(leg), n_nodes,
-                            earlier_nodes, earlier_return_time, earlier_release, kernel_array(legs), lookahead_m,
-                            acceptance_m, float(route.speed_mps), model_constants(model), course_offsets_rad,
-                            speed_factors, targets_north_m, targets_east_m, targets_vn_mps, targets_ve_mps,
-                            safe_distance_m, answered, float(h))
-    answered = answered.copy()
+        earlier_nodes = inner_array(earlier.nodes)
+        earlier_release = inner_array(np.vstack((earlier.return_time_s, earlier.release_state)))
+    nodes, release = rollout_kernel(
+        float(north_m), float(east_m), float(course_rad), float(speed_mps), int(leg), n_nodes, earlier_nodes,
+        earlier_release, kernel_array(legs), lookahead_m, acceptance_m, float(route.speed_mps), model_constants(model),
+        kernel_array(course_offsets_rad), kernel_array(speed_factors), kernel_array(targets_north_m),
+        kernel_array(targets_east_m), inner_array(targets_vn_mps), inner_array(targets_ve_mps),
+        inner_array(safe_distance_m), answered, float(h))
+    return prediction(params, nodes, release, answered)
+
+
+def sampling(params: SbmpcParams) -> tuple[Array, Array, NDArray[np.int64], int]:
+    """The cost grid of ``params``: sample times (s), Hermite basis, interval starts, node count (:func:`_sampling`)."""
+    return _sampling(float(params.prediction_step_s), float(params.sample_step_s), int(params.n_samples))
+
+
+def prediction(params: SbmpcParams, nodes: Array, release: Array, answered: NDArray[np.bool_]) -> OwnPrediction:
+    """The :class:`OwnPrediction` of a rollout's outputs (:func:`rollout_kernel`'s nodes and releases), read-only.
+
+    ``answered`` the targets that held the offsets. The arrays are the rollout's own, frozen in place.
+    """
+    time_s, basis, first, _ = sampling(params)
     for a in (nodes, release, answered):
         a.setflags(write=False)
-    return OwnPrediction(time_s, nodes, basis, first, float(h), release[0], answered, release[1:])
+    return OwnPrediction(time_s, nodes, basis, first, float(params.prediction_step_s), release[0], answered,
+                         release[1:])
 
 
 @njit(cache=True)

@@ -14,6 +14,7 @@ import math
 from dataclasses import dataclass
 from functools import lru_cache
 from itertools import compress
+from typing import Any
 
 import numpy as np
 from numba import njit
@@ -21,13 +22,14 @@ from numpy.typing import NDArray
 
 from colav_explain.planner import cost as costs
 from colav_explain.planner import encounter as enc
-from colav_explain.planner.cost import Measures
+from colav_explain.planner.cost import Measures, measure_kernel
 from colav_explain.planner.cpa import ASPECT_RAD, CPA_M, HAZARD, HAZARD_TIME_S, TAIL_HAZARD, TAIL_TIME_S
 from colav_explain.planner.encounter import Encounter
 from colav_explain.planner.params import SbmpcParams
-from colav_explain.planner.prediction import OwnPrediction, predict_targets, rollout
+from colav_explain.planner.prediction import OwnPrediction, predict_targets, prediction, rollout_kernel, sampling
 from colav_explain.sim.guidance import guide_kernel
 from colav_explain.sim.state import Observation, kernel_array, readonly
+from colav_explain.sim.vessels import model_constants
 
 Array = NDArray[np.float64]
 
@@ -254,13 +256,15 @@ def _memory_rows(memory: PlannerMemory, ids: tuple[str, ...]) -> NDArray[np.int6
                              dtype=np.int64).reshape(4, len(ids)), np.int64)
 
 
-_PACKED: dict[int, tuple[SbmpcParams, Array, Array]] = {}
+_PACKED: dict[int, tuple[SbmpcParams, Array, Array, Array]] = {}
 """:func:`_packed`'s results by the identity of the parameters they were packed from (each entry keeps its parameters
 alive, so that their id is not reused while it is there; hashing the 36 fields cost more than the packing saves)."""
 
 
-def _packed(params: SbmpcParams) -> tuple[Array, Array]:
-    """The parameters of :func:`_assess_kernel` and of :func:`_decide_kernel`, as read-only float arrays.
+def _packed(params: SbmpcParams) -> tuple[Array, Array, Array]:
+    """The parameters of :func:`_assess_kernel`, of :func:`_decide_kernel` and of the rest of :func:`_plan_kernel`.
+
+    Read-only float arrays; the third: K_coll, p, q, the horizon (s), the side deadband (rad) and the rollout step (s).
 
     Cached: a pure function of the frozen parameters (numba takes an array faster than a tuple of floats).
     """
@@ -273,10 +277,11 @@ def _packed(params: SbmpcParams) -> tuple[Array, Array]:
         decide = (p.kappa, p.kappa_against, p.kappa_tc, p.k_p, p.k_chi_starboard, p.k_chi_port, p.k_dp,
                   p.k_dchi_starboard, p.k_dchi_port, p.min_alteration_rad, p.switch_cost, p.recent_switch_cost,
                   p.side_deadband_rad, p.d_close_m, p.d_safe_m)
+        scoring = (p.k_coll, p.p_exponent, p.q_exponent, p.horizon_s, p.side_deadband_rad, p.prediction_step_s)
         if len(_PACKED) >= 64:
             _PACKED.clear()
-        entry = _PACKED[id(params)] = (params, readonly(assess), readonly(decide))
-    return entry[1], entry[2]
+        entry = _PACKED[id(params)] = (params, readonly(assess), readonly(decide), readonly(scoring))
+    return entry[1], entry[2], entry[3]
 
 
 @njit(cache=True)
@@ -411,15 +416,24 @@ def _assess(observation: Observation, rows: NDArray[np.int64], limits: Array,
     its CPA.
     """
     own, tg = observation.own, observation.targets
-    route = own.route
     codes, values, flags, course_ref_rad, leg, may_act = _assess_kernel(
-        (float(own.north_m), float(own.east_m), float(own.course_rad), float(own.speed_mps),
-         float(own.model.length_m), float(route.speed_mps), float(route.lookahead_m),
-         float(route.acceptance_radius_m)), int(own.leg_index), kernel_array(route.legs), kernel_array(tg.north_m),
+        _own_state(observation), int(own.leg_index), kernel_array(own.route.legs), kernel_array(tg.north_m),
         kernel_array(tg.east_m), kernel_array(tg.course_rad), kernel_array(tg.speed_mps), kernel_array(tg.length_m),
         kernel_array(rows, np.int64), limits, reach)
     costs.frozen(codes, values, flags)
     return codes, values, flags, course_ref_rad, leg, may_act
+
+
+def _own_state(observation: Observation) -> tuple[float, float, float, float, float, float, float, float]:
+    """The own ship as :func:`_assess_kernel` takes it.
+
+    North, east (m), course (rad), speed (m/s), length (m), route speed (m/s), LOS lookahead Δ, acceptance radius (m).
+    """
+    own = observation.own
+    route = own.route
+    return (float(own.north_m), float(own.east_m), float(own.course_rad), float(own.speed_mps),
+            float(own.model.length_m), float(route.speed_mps), float(route.lookahead_m),
+            float(route.acceptance_radius_m))
 
 
 def _recent_change(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -> bool:
@@ -503,7 +517,7 @@ def _answering(measured: Array, assessed: NDArray[np.bool_],
     candidate (a hazard > 0); once one is, also the targets seen only through the tail beyond the horizon (they are in
     play at the next plan, and a maneuver that returned before them would be dropped then). Hazard-only targets
     hold the maneuver until they are passed, as the assessed ones do. Reads only the columns of ``measured`` (the
-    values block of ``cost.measure``) of the targets not assessed: the answer does not depend on the others'.
+    values block of ``cost.measure_kernel``) of the targets not assessed: the answer does not depend on the others'.
     """
     hazard, tail_hazard = measured[HAZARD], measured[TAIL_HAZARD]
     n_cand, n = hazard.shape
@@ -533,7 +547,7 @@ def _decide_kernel(measured: Array, side_at_cpa: NDArray[np.int64], crosses_ahea
                    maneuvering: NDArray[np.bool_], keep_index: int, last_offset_rad: float, last_factor: float,
                    recent: bool, weights: Array
                    ) -> tuple[int, bool, NDArray[np.bool_], NDArray[np.int64], Array, NDArray[np.int64], Array]:
-    """From the measures (``cost.measure``) to the choice, in one call (items 14–21 of docs/planner.md).
+    """From the measures (``cost.measure_kernel``) to the choice, in one call (items 14–21 of docs/planner.md).
 
     The targets that hold the maneuver (:func:`_answering`) are known by now (the rollout ran with them).
 
@@ -548,8 +562,8 @@ def _decide_kernel(measured: Array, side_at_cpa: NDArray[np.int64], crosses_ahea
        in play first passed and clear, the next action chosen afresh). The seven terms (``cost._terms_kernel``) and
        the cheapest candidate (:func:`_choose`).
 
-    ``measured``, ``side_at_cpa``, ``crosses_ahead``, ``measured_codes`` are ``cost.measure``'s blocks; ``codes``,
-    ``values``, ``flags`` :func:`_assess_kernel`'s, ``weights`` :func:`_packed`'s; ``last_offset_rad``,
+    ``measured``, ``side_at_cpa``, ``crosses_ahead``, ``measured_codes`` are ``cost.measure_kernel``'s blocks;
+    ``codes``, ``values``, ``flags`` :func:`_assess_kernel`'s, ``weights`` :func:`_packed`'s; ``last_offset_rad``,
     ``last_factor`` the memory's offsets and ``recent`` whether they changed within ``hold_s``. Returns
     the chosen index, ``active``, the (2, n) flags ``HAZARD_ONLY``, ``STAYS_IN_PLAY``, the (n,) costed Rule 17
     stages, the (2, k, n) counted hazards and their times, the (2, k, n) violation and transition codes and the
@@ -603,53 +617,105 @@ def _decide_kernel(measured: Array, side_at_cpa: NDArray[np.int64], crosses_ahea
     return _choose(terms[7], course_offsets_rad, speed_factors), active, out, cost_stage, judged, rules, terms
 
 
+@njit(cache=True)
+def _plan_kernel(own: tuple[float, float, float, float, float, float, float, float], leg: int, legs: Array,
+                 north_m: Array, east_m: Array, course_rad: Array, speed_mps: Array, length_m: Array,
+                 memory: NDArray[np.int64], limits: Array, weights: Array, scoring: Array, course_offsets_rad: Array,
+                 speed_factors: Array, maneuvering: NDArray[np.bool_], keep_index: int, last_offset_rad: float,
+                 last_factor: float, recent: bool, constants: tuple[float, float, float, float, float], n_nodes: int,
+                 basis: Array, first: NDArray[np.int64], time_s: Array) -> tuple[Any, ...]:
+    """A whole plan in one compiled call: the assessment, the rollouts and their measures, the decision.
+
+    1. :func:`_assess_kernel` (``own``, ``leg``, ``legs`` … ``limits`` as it takes them).
+    2. The rollout of every candidate (``prediction.rollout_kernel``, ``constants`` the vessel model's, ``n_nodes``
+       nodes; the assessed targets hold the offsets) and the straight-line targets on the cost grid (``time_s``,
+       ``basis``, ``first``: ``prediction.sampling``).
+    3. The measures (``cost.measure_kernel``): when some target is not assessed, its columns first, each stopping at
+       its first candidate with a hazard (``detect``); if such targets hold the maneuver too (:func:`_answering`),
+       the rollout again with them (restarted from each release) and every column of it, else the assessed
+       targets' columns of this rollout (no column stopped: those measured are complete).
+    4. :func:`_decide_kernel` (``weights``, the candidates and the memory's offsets, ``recent``).
+
+    ``scoring`` is K_coll, p, q, the horizon (s), the side deadband (rad) and the rollout step (s) (:func:`_packed`).
+    Returns the assessment's three blocks and LOS course reference, the rollout's nodes, releases and answered
+    targets, the targets' straight lines (2, n, n_samples + 1), the measures' (7, k, n) values, (k, n) side and
+    ahead blocks, then the decision's outputs (:func:`_decide_kernel`).
+    """
+    codes, values, flags, course_ref_rad, leg, _ = _assess_kernel(own, leg, legs, north_m, east_m, course_rad,
+                                                                  speed_mps, length_m, memory, limits, False)
+    own_north_m, own_east_m, own_course_rad, own_speed_mps, _, route_speed_mps, lookahead_m, acceptance_m = own
+    k_coll, p_exponent, q_exponent, horizon_s, band, step_s = scoring
+    vn, ve, safe, contact = values[VN], values[VE], values[SAFE], values[CONTACT]
+    assessed, situation, stage = flags[ASSESSED], codes[SITUATION], codes[COST_STAGE]
+    n_cand, n = course_offsets_rad.shape[0], north_m.shape[0]
+    answered = assessed.copy()
+    nodes, release = rollout_kernel(own_north_m, own_east_m, own_course_rad, own_speed_mps, leg, n_nodes,
+                            np.empty((4, 0, 0)), np.empty((6, 0)), legs, lookahead_m, acceptance_m, route_speed_mps,
+                            constants, course_offsets_rad, speed_factors, north_m, east_m, vn, ve, safe, answered,
+                            step_s)
+    targets = predict_targets(north_m, east_m, vn, ve, time_s)
+    measured, side = np.empty((7, n_cand, n)), np.empty((n_cand, n), dtype=np.int64)
+    ahead, rules = np.empty((n_cand, n), dtype=np.bool_), np.empty((2, n_cand, n), dtype=np.int64)
+    everyone = np.ones(n, dtype=np.bool_)
+    rest = everyone.copy()
+    n_assessed = 0
+    for i in range(n):
+        n_assessed += assessed[i]
+    for detect in (True, False):
+        if detect and n_assessed == n:
+            continue
+        columns = ~assessed if detect else rest
+        if not columns.any():
+            continue
+        measure_kernel(nodes, basis, first, step_s, time_s, targets[0], targets[1], vn, ve, course_rad,
+                        own_course_rad, safe, everyone, k_coll, p_exponent, q_exponent, route_speed_mps, horizon_s,
+                        situation, values[RELATIVE_BEARING], values[ASPECT], assessed, stage, contact,
+                        course_offsets_rad, maneuvering, band, columns, detect, measured, side, ahead, rules)
+        if detect:
+            again, more = _answering(measured, assessed, flags[HELD_IN_PLAY])
+            if again:
+                # restarted from each release of the first rollout (``predict_own``), unless no target held that
+                # one, which then released none: every candidate from the start
+                earlier_nodes, earlier_release = (nodes, release) if n_assessed else (np.empty((4, 0, 0)),
+                                                                                       np.empty((6, 0)))
+                answered = more
+                nodes, release = rollout_kernel(own_north_m, own_east_m, own_course_rad, own_speed_mps, leg, n_nodes,
+                                        earlier_nodes, earlier_release, legs, lookahead_m, acceptance_m,
+                                        route_speed_mps, constants, course_offsets_rad, speed_factors, north_m,
+                                        east_m, vn, ve, safe, answered, step_s)
+            else:
+                rest = assessed.copy()
+    chosen, active, out, costed_stage, judged, judged_rules, terms = _decide_kernel(
+        measured, side, ahead, rules, codes, values, flags, course_offsets_rad, speed_factors, maneuvering,
+        keep_index, last_offset_rad, last_factor, recent, weights)
+    return (codes, values, flags, course_ref_rad, nodes, release, answered, targets, measured, side, ahead, out,
+            costed_stage, judged, judged_rules, terms, chosen, active)
+
+
 def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -> PlanResult:
     """Evaluate every candidate behaviour and choose the cheapest (see module docstring).
 
-    Three compiled steps: the assessment (:func:`_assess_kernel`), the predictions and their measures
-    (``predict_own``, ``predict_targets``, ``cost.measure``), the decision (:func:`_decide_kernel`); the rollout and
-    the measures are repeated when hazard-only targets hold the maneuver too.
+    One compiled call (:func:`_plan_kernel`): the assessment, the rollouts and their measures, the decision; here
+    its inputs are gathered and its outputs made read-only and named.
     """
     own, tg = observation.own, observation.targets
-    north, east = kernel_array(tg.north_m), kernel_array(tg.east_m)  # once per plan for every compiled step
-    limits, weights = _packed(params)
-    rows = _memory_rows(memory, tg.ids)
-    codes, values, flags, course_ref_rad, leg, _ = _assess(observation, rows, limits)
+    route = own.route
+    limits, weights, scoring = _packed(params)
     offsets, factors, nominal, keep, maneuvering = _candidates(params.course_offsets_rad, params.speed_factors,
                                                                memory.course_offset_rad, memory.speed_factor)
-    vn, ve, safe, contact = values[VN], values[VE], values[SAFE], values[CONTACT]
+    time_s, basis, first, n_nodes = sampling(params)
+    recent = _recent_change(observation, memory, params)
+    codes, values, flags, course_ref_rad, nodes, release, answered, (tn, te), measured, side, ahead, out, \
+        costed_stage, judged, rules, terms, chosen, active = _plan_kernel(
+            _own_state(observation), int(own.leg_index), kernel_array(route.legs), kernel_array(tg.north_m),
+            kernel_array(tg.east_m), kernel_array(tg.course_rad), kernel_array(tg.speed_mps),
+            kernel_array(tg.length_m), _memory_rows(memory, tg.ids), limits, weights, scoring, offsets, factors,
+            maneuvering, keep, float(memory.course_offset_rad), float(memory.speed_factor), recent,
+            model_constants(own.model), n_nodes, basis, first, time_s)
+    costs.frozen(codes, values, flags, tn, te, out, costed_stage, judged, rules, terms)
+    pred = prediction(params, nodes, release, answered)
     encounter = Encounter(codes[SITUATION], values[RANGE], values[BEARING], values[RELATIVE_BEARING], values[ASPECT],
                           values[CPA], values[TCPA])
-    assessed, cost_stage, everyone = flags[ASSESSED], codes[COST_STAGE], _all(tg.count)
-    recent = _recent_change(observation, memory, params)
-
-    # the offset is held until the answered targets are passed along each candidate's prediction
-    # (the assessment's rows and flags and the candidate grid are read-only and C-contiguous already)
-    pred = rollout(own.north_m, own.east_m, own.course_rad, own.speed_mps, leg, own.route, own.model, offsets, factors,
-                   north, east, vn, ve, safe, params, assessed)
-    tn, te = costs.frozen(*predict_targets(north, east, vn, ve, pred.time_s))
-    blocks = costs.measure_blocks(offsets.shape[0], tg.count)
-    inputs = (tn, te, vn, ve, kernel_array(tg.course_rad), safe, contact, everyone, encounter, own.course_rad, offsets,
-              params, assessed, cost_stage, maneuvering, own.route.speed_mps)
-    n_assessed = int(np.count_nonzero(assessed))  # cheaper than a numpy reduction
-    rest = everyone if tg.count else None
-    if n_assessed < tg.count:
-        # hazard-only targets also hold the maneuver until they are passed: their columns first (each stops at its
-        # first candidate with a hazard, ``detect``), then either the rollout again with them and every column, or
-        # the assessed targets' columns of this rollout (no column stopped: those measured are complete)
-        costs.measure(blocks, kernel_array(~assessed, np.bool_), pred, *inputs, True)
-        again, answered = _answering(blocks[0], assessed, flags[HELD_IN_PLAY])
-        if again:
-            pred = rollout(own.north_m, own.east_m, own.course_rad, own.speed_mps, leg, own.route, own.model, offsets,
-                           factors, north, east, vn, ve, safe, params, kernel_array(answered, np.bool_), pred)
-        else:
-            rest = assessed if n_assessed else None
-    if rest is not None:
-        costs.measure(blocks, rest, pred, *inputs, False)
-    chosen, active, out, costed_stage, judged, rules, terms = _decide_kernel(
-        *blocks, codes, values, flags, offsets, factors, maneuvering, keep, float(memory.course_offset_rad),
-        float(memory.speed_factor), recent, weights)
-    costs.frozen(out, costed_stage, judged, rules, terms)
     memory_in = memory if active else NOMINAL_MEMORY
     ids, (situations, stages) = tg.ids, codes[:COST_STAGE].tolist()
     hold_situation, hold_stage, stays_passed = flags[HOLD_SITUATION:].tolist()
@@ -663,10 +729,10 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
                                observation.time_s if changed else memory_in.changed_at_s,
                                tuple(compress(ids, out[STAYS_IN_PLAY].tolist())), tuple(compress(ids, stays_passed)))
     return PlanResult(
-        observation=observation, params=params, active=active, assessed=assessed, hazard_only=out[HAZARD_ONLY],
+        observation=observation, params=params, active=active, assessed=flags[ASSESSED], hazard_only=out[HAZARD_ONLY],
         stand_on_stage=codes[STAGE], costed_stand_on_stage=costed_stage, course_ref_rad=float(course_ref_rad),
-        speed_ref_mps=own.route.speed_mps, course_offsets_rad=offsets, speed_factors=factors,
+        speed_ref_mps=route.speed_mps, course_offsets_rad=offsets, speed_factors=factors,
         costs={name: terms[k] for k, name in enumerate(costs.COST_NAMES)}, total_cost=terms[7], chosen_index=chosen,
-        nominal_index=nominal, encounter=encounter, safe_distance_m=safe,
-        measures=costs.measures(blocks, judged, rules), prediction=pred, targets_north_m=tn,
+        nominal_index=nominal, encounter=encounter, safe_distance_m=values[SAFE],
+        measures=costs.measures((measured, side, ahead), judged, rules), prediction=pred, targets_north_m=tn,
         targets_east_m=te, memory_in=memory_in, memory_out=memory_out)

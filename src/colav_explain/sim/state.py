@@ -36,6 +36,16 @@ def kernel_array(values: object, dtype: DTypeLike = np.float64) -> NDArray:
     return out
 
 
+def inner_array(values: object, dtype: DTypeLike = np.float64) -> NDArray:
+    """A writable, C-contiguous copy of ``values`` (``dtype``, at least 1-D): the type of an array a kernel made.
+
+    For a call from Python into a kernel that the planner's one compiled step (``planner.sbmpc._plan_kernel``) also
+    calls with arrays it computed itself: passed as this type, the kernel is compiled once for both callers (see
+    :func:`kernel_array`). A copy: ``values`` is never modified.
+    """
+    return np.array(values, dtype=dtype, order="C", ndmin=1)
+
+
 @dataclass(frozen=True, slots=True)
 class OwnShipState:
     """Own-ship state as observed by the planner."""
