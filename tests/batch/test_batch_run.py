@@ -235,33 +235,39 @@ def test_a_collision_keeps_its_full_run_document(tmp_path):
 
 
 _WARM_UP_THEN_RUN = """
-import json, os, sys
-from pathlib import Path
+import json, sys
+from numba.core.registry import CPUDispatcher
 from colav_explain.batch.outcome import summarise, warm_up
 from colav_explain.scenario.generate import generate
 from colav_explain.scenario.io import parse_scenario
-cache = Path(os.environ["NUMBA_CACHE_DIR"])
-def files():
-    return sorted(str(p.relative_to(cache)) for p in cache.rglob("*") if p.is_file())
+def versions():
+    # every kernel version this process holds, loaded from numba's cache or compiled (modules imported late too)
+    return sorted(f"{name}.{attr}{sig}" for name, module in list(sys.modules.items())
+                  if name.startswith("colav_explain.") for attr, kernel in vars(module).items()
+                  if isinstance(kernel, CPUDispatcher) for sig in kernel.signatures)
 warm_up()
-after_warm_up = files()
+after_warm_up = versions()
 docs = [json.loads(a) for a in sys.argv[1:]] + [dict(generate("crossing-give-way", 1, 3, "ferry")[0], duration_s=150.0)]
 for doc in docs:
     summarise(parse_scenario(doc, doc["id"]))
-print(json.dumps({"after_warm_up": after_warm_up, "after_runs": files()}))
+print(json.dumps({"after_warm_up": after_warm_up, "after_runs": versions()}))
 """
 
 
-def test_warm_up_compiles_every_kernel_a_task_runs(tmp_path):
-    """With an empty numba cache, warm_up fills it: tasks run after it compile (and write) nothing more."""
-    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba"),
-           "PYTHONPATH": os.pathsep.join([str(REPO / "src"), os.environ.get("PYTHONPATH", "")])}
+def test_warm_up_holds_every_kernel_a_task_runs():
+    """After warm_up a fresh process runs tasks with no other kernel version: none loaded or compiled later.
+
+    So a batch's warm-up, run before its workers start, compiles and writes every kernel they need on a cold cache
+    (numba caches each version it compiles). The fresh process uses the suite's cache (filled before the workers
+    start), so that the test compiles nothing: the versions it holds are what warm_up and the tasks ask for.
+    """
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(REPO / "src"), os.environ.get("PYTHONPATH", "")])}
     docs = [json.dumps(scenario_doc(name, geometry)) for name, geometry in (("h", HEAD_ON), ("c", CROSSING))]
     done = subprocess.run([sys.executable, "-c", _WARM_UP_THEN_RUN, *docs], env=env, capture_output=True, text=True,
                           check=True)
-    files = json.loads(done.stdout)
-    assert any(f.endswith(".nbc") for f in files["after_warm_up"])
-    assert files["after_runs"] == files["after_warm_up"]
+    versions = json.loads(done.stdout)
+    assert any(".sbmpc._plan_kernel(" in v for v in versions["after_warm_up"])  # the planner's step among them
+    assert versions["after_runs"] == versions["after_warm_up"]
 
 
 def test_back_on_route_is_judged_only_when_the_run_lasts_long_enough():

@@ -146,7 +146,8 @@ def warm_up() -> None:
     """Compile the kernels a task runs (or load them from numba's on-disk cache) in this process.
 
     A batch calls it once before its local worker processes start, so that a cold cache is compiled once
-    (about 8 s of CPU) and written, rather than by every worker at once; each worker then loads it (0.4 s).
+    (minutes of CPU: the planner's compiled step alone ~100 s) and written, rather than by every worker at once; each
+    worker then loads it (0.4 s).
     """
     scenario = parse_scenario(generate("multi", 1, 0)[0], "<warm-up>")
     params = build_params(scenario)
