@@ -164,14 +164,14 @@ def _rules(cpa: Array, side: NDArray[np.int64], crosses_ahead: NDArray[np.bool_]
 
 @njit(cache=True)
 def measure_kernel(nodes: Array, basis: Array, first: NDArray[np.int64], step_s: float, time_s: Array,
-                    targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
-                    targets_course_rad: Array, own_course_rad: float, safe_distance_m: Array,
-                    counted: NDArray[np.bool_], k_coll: float, p_exponent: float, q_exponent: float,
-                    speed_floor_mps: float, tail_s: float, situation: NDArray[np.int64], relative_bearing_rad: Array,
-                    aspect_rad: Array, assessed: NDArray[np.bool_], stand_on_stage: NDArray[np.int64],
-                    contact_m: Array, course_offsets_rad: Array, maneuvering: NDArray[np.bool_], band: float,
-                    columns: NDArray[np.bool_], detect: bool, values: Array, side: NDArray[np.int64],
-                    ahead: NDArray[np.bool_], codes: NDArray[np.int64]) -> None:
+                   targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
+                   targets_course_rad: Array, own_course_rad: float, safe_distance_m: Array,
+                   counted: NDArray[np.bool_], k_coll: float, p_exponent: float, q_exponent: float,
+                   speed_floor_mps: float, tail_s: float, situation: NDArray[np.int64], relative_bearing_rad: Array,
+                   aspect_rad: Array, assessed: NDArray[np.bool_], stand_on_stage: NDArray[np.int64],
+                   contact_m: Array, course_offsets_rad: Array, maneuvering: NDArray[np.bool_], band: float,
+                   columns: NDArray[np.bool_], detect: bool, values: Array, side: NDArray[np.int64],
+                   ahead: NDArray[np.bool_], codes: NDArray[np.int64]) -> None:
     """``cpa_and_hazard`` then ``_rules`` in one call, for the targets ``columns`` selects, into their columns."""
     cpa_and_hazard(nodes, basis, first, step_s, time_s, targets_north_m, targets_east_m, targets_vn_mps,
                    targets_ve_mps, targets_course_rad, own_course_rad, safe_distance_m, counted, k_coll, p_exponent,

@@ -373,11 +373,12 @@ def _roll(nodes: Array, release: Array, lane: NDArray[np.int64], begin: NDArray[
 
 @njit(cache=True, error_model="numpy")
 def rollout_kernel(north_m: float, east_m: float, course_rad: float, speed_mps: float, leg: int, n_nodes: int,
-           earlier_nodes: Array, earlier_release: Array, legs: Array,
-           lookahead_m: float, acceptance_radius_m: float, speed_ref_mps: float,
-           constants: tuple[float, float, float, float, float], course_offsets_rad: Array, speed_factors: Array,
-           targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array, targets_ve_mps: Array,
-           safe_distance_m: Array, answered: NDArray[np.bool_], step_s: float) -> tuple[Array, Array]:
+                   earlier_nodes: Array, earlier_release: Array, legs: Array, lookahead_m: float,
+                   acceptance_radius_m: float, speed_ref_mps: float,
+                   constants: tuple[float, float, float, float, float], course_offsets_rad: Array,
+                   speed_factors: Array, targets_north_m: Array, targets_east_m: Array, targets_vn_mps: Array,
+                   targets_ve_mps: Array, safe_distance_m: Array, answered: NDArray[np.bool_],
+                   step_s: float) -> tuple[Array, Array]:
     """Every candidate's rollout (:func:`_roll`): the nodes and the releases.
 
     The nodes are (4, n_nodes + 1, n_candidates): north, east, v_north, v_east; the releases (6, n_candidates) the
@@ -445,7 +446,7 @@ def predict_own(north_m: float, east_m: float, course_rad: float, speed_mps: flo
     itself), so that the rollout is compiled once.
     """
     h = params.prediction_step_s
-    n_nodes = sampling(params)[3]
+    grid = sampling(params)
     legs, lookahead_m, acceptance_m = route.kernel_args()
     answered = inner_array(np.ones(len(targets_north_m), dtype=np.bool_) if answered is None else answered, np.bool_)
     earlier_nodes, earlier_release = inner_array(np.empty((4, 0, 0))), inner_array(np.empty((6, 0)))
@@ -453,12 +454,12 @@ def predict_own(north_m: float, east_m: float, course_rad: float, speed_mps: flo
         earlier_nodes = inner_array(earlier.nodes)
         earlier_release = inner_array(np.vstack((earlier.return_time_s, earlier.release_state)))
     nodes, release = rollout_kernel(
-        float(north_m), float(east_m), float(course_rad), float(speed_mps), int(leg), n_nodes, earlier_nodes,
+        float(north_m), float(east_m), float(course_rad), float(speed_mps), int(leg), grid[3], earlier_nodes,
         earlier_release, kernel_array(legs), lookahead_m, acceptance_m, float(route.speed_mps), model_constants(model),
         kernel_array(course_offsets_rad), kernel_array(speed_factors), kernel_array(targets_north_m),
         kernel_array(targets_east_m), inner_array(targets_vn_mps), inner_array(targets_ve_mps),
         inner_array(safe_distance_m), answered, float(h))
-    return prediction(params, nodes, release, answered)
+    return prediction(grid, float(h), nodes, release, answered)
 
 
 def sampling(params: SbmpcParams) -> tuple[Array, Array, NDArray[np.int64], int]:
@@ -466,16 +467,17 @@ def sampling(params: SbmpcParams) -> tuple[Array, Array, NDArray[np.int64], int]
     return _sampling(float(params.prediction_step_s), float(params.sample_step_s), int(params.n_samples))
 
 
-def prediction(params: SbmpcParams, nodes: Array, release: Array, answered: NDArray[np.bool_]) -> OwnPrediction:
+def prediction(grid: tuple[Array, Array, NDArray[np.int64], int], step_s: float, nodes: Array, release: Array,
+               answered: NDArray[np.bool_]) -> OwnPrediction:
     """The :class:`OwnPrediction` of a rollout's outputs (:func:`rollout_kernel`'s nodes and releases), read-only.
 
-    ``answered`` the targets that held the offsets. The arrays are the rollout's own, frozen in place.
+    ``grid`` the cost grid it was sampled for (:func:`sampling`), ``step_s`` its integration step, ``answered`` the
+    targets that held the offsets. The arrays are the rollout's own, frozen in place.
     """
-    time_s, basis, first, _ = sampling(params)
+    time_s, basis, first, _ = grid
     for a in (nodes, release, answered):
         a.setflags(write=False)
-    return OwnPrediction(time_s, nodes, basis, first, float(params.prediction_step_s), release[0], answered,
-                         release[1:])
+    return OwnPrediction(time_s, nodes, basis, first, step_s, release[0], answered, release[1:])
 
 
 @njit(cache=True)

@@ -176,11 +176,6 @@ def _candidates(course_offsets_rad: tuple[float, ...], speed_factors: tuple[floa
     keep = nominal if in_force is None else in_force
     return offsets, factors, nominal, keep, readonly((offsets != offsets[keep]) | (factors != factors[keep]), bool)
 
-@lru_cache(maxsize=64)
-def _all(n: int) -> NDArray[np.bool_]:
-    """(n,) read-only True (cached)."""
-    return readonly(np.ones(n, dtype=bool), bool)
-
 
 @njit(cache=True)
 def _index(offsets: Array, factors: Array, course_offset_rad: float, speed_factor: float) -> int:
@@ -650,14 +645,14 @@ def _plan_kernel(own: tuple[float, float, float, float, float, float, float, flo
     n_cand, n = course_offsets_rad.shape[0], north_m.shape[0]
     answered = assessed.copy()
     nodes, release = rollout_kernel(own_north_m, own_east_m, own_course_rad, own_speed_mps, leg, n_nodes,
-                            np.empty((4, 0, 0)), np.empty((6, 0)), legs, lookahead_m, acceptance_m, route_speed_mps,
-                            constants, course_offsets_rad, speed_factors, north_m, east_m, vn, ve, safe, answered,
-                            step_s)
+                                    np.empty((4, 0, 0)), np.empty((6, 0)), legs, lookahead_m, acceptance_m,
+                                    route_speed_mps, constants, course_offsets_rad, speed_factors, north_m, east_m, vn,
+                                    ve, safe, answered, step_s)
     targets = predict_targets(north_m, east_m, vn, ve, time_s)
     measured, side = np.empty((7, n_cand, n)), np.empty((n_cand, n), dtype=np.int64)
     ahead, rules = np.empty((n_cand, n), dtype=np.bool_), np.empty((2, n_cand, n), dtype=np.int64)
     everyone = np.ones(n, dtype=np.bool_)
-    rest = everyone.copy()
+    rest = everyone
     n_assessed = 0
     for i in range(n):
         n_assessed += assessed[i]
@@ -668,9 +663,9 @@ def _plan_kernel(own: tuple[float, float, float, float, float, float, float, flo
         if not columns.any():
             continue
         measure_kernel(nodes, basis, first, step_s, time_s, targets[0], targets[1], vn, ve, course_rad,
-                        own_course_rad, safe, everyone, k_coll, p_exponent, q_exponent, route_speed_mps, horizon_s,
-                        situation, values[RELATIVE_BEARING], values[ASPECT], assessed, stage, contact,
-                        course_offsets_rad, maneuvering, band, columns, detect, measured, side, ahead, rules)
+                       own_course_rad, safe, everyone, k_coll, p_exponent, q_exponent, route_speed_mps, horizon_s,
+                       situation, values[RELATIVE_BEARING], values[ASPECT], assessed, stage, contact,
+                       course_offsets_rad, maneuvering, band, columns, detect, measured, side, ahead, rules)
         if detect:
             again, more = _answering(measured, assessed, flags[HELD_IN_PLAY])
             if again:
@@ -680,11 +675,11 @@ def _plan_kernel(own: tuple[float, float, float, float, float, float, float, flo
                                                                                        np.empty((6, 0)))
                 answered = more
                 nodes, release = rollout_kernel(own_north_m, own_east_m, own_course_rad, own_speed_mps, leg, n_nodes,
-                                        earlier_nodes, earlier_release, legs, lookahead_m, acceptance_m,
-                                        route_speed_mps, constants, course_offsets_rad, speed_factors, north_m,
-                                        east_m, vn, ve, safe, answered, step_s)
+                                                earlier_nodes, earlier_release, legs, lookahead_m, acceptance_m,
+                                                route_speed_mps, constants, course_offsets_rad, speed_factors,
+                                                north_m, east_m, vn, ve, safe, answered, step_s)
             else:
-                rest = assessed.copy()
+                rest = assessed
     chosen, active, out, costed_stage, judged, judged_rules, terms = _decide_kernel(
         measured, side, ahead, rules, codes, values, flags, course_offsets_rad, speed_factors, maneuvering,
         keep_index, last_offset_rad, last_factor, recent, weights)
@@ -703,7 +698,8 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     limits, weights, scoring = _packed(params)
     offsets, factors, nominal, keep, maneuvering = _candidates(params.course_offsets_rad, params.speed_factors,
                                                                memory.course_offset_rad, memory.speed_factor)
-    time_s, basis, first, n_nodes = sampling(params)
+    grid = sampling(params)
+    time_s, basis, first, n_nodes = grid
     recent = _recent_change(observation, memory, params)
     codes, values, flags, course_ref_rad, nodes, release, answered, (tn, te), measured, side, ahead, out, \
         costed_stage, judged, rules, terms, chosen, active = _plan_kernel(
@@ -713,7 +709,7 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
             maneuvering, keep, float(memory.course_offset_rad), float(memory.speed_factor), recent,
             model_constants(own.model), n_nodes, basis, first, time_s)
     costs.frozen(codes, values, flags, tn, te, out, costed_stage, judged, rules, terms)
-    pred = prediction(params, nodes, release, answered)
+    pred = prediction(grid, float(params.prediction_step_s), nodes, release, answered)
     encounter = Encounter(codes[SITUATION], values[RANGE], values[BEARING], values[RELATIVE_BEARING], values[ASPECT],
                           values[CPA], values[TCPA])
     memory_in = memory if active else NOMINAL_MEMORY
