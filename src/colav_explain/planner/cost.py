@@ -28,9 +28,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
+from colav_explain.jit import njit
 from colav_explain.planner import encounter as enc
 from colav_explain.planner.cpa import (
     ASPECT_RAD,

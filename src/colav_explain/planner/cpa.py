@@ -15,9 +15,9 @@ that only postpones the closest approach past the horizon then no longer looks c
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
+from colav_explain.jit import njit
 from colav_explain.planner.prediction import hermite_point, hermite_rate
 from colav_explain.sim.vessel_models import wrap_kernel
 

@@ -17,9 +17,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
+from colav_explain.jit import njit
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.sim.state import kernel_array
 from colav_explain.sim.vessel_models import wrap_kernel

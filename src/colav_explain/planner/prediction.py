@@ -23,9 +23,9 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
+from colav_explain.jit import njit
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.sim.guidance import (
     ANGLE,

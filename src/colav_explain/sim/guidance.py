@@ -16,8 +16,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
+
+from colav_explain.jit import njit
 
 Array = NDArray[np.float64]
 RouteArrays = tuple[Array, float, float]

@@ -17,9 +17,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
+from colav_explain.jit import njit
 from colav_explain.sim.vessels import VesselModel, model_constants
 
 Array = NDArray[np.float64]

@@ -8,9 +8,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
+from colav_explain.jit import njit
 from colav_explain.scenario.model import Scenario, TargetSpec
 from colav_explain.sim import target_motion
 from colav_explain.sim.guidance import RouteGeometry, guide, guide_kernel, update_leg
