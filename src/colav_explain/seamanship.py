@@ -174,7 +174,8 @@ def _stand_on(run: RunRecord) -> bool | None:
     if not sits or not sits <= {enc.CROSSING_STAND_ON, enc.OVERTAKEN}:
         return None
     for p in run.plans:
-        stages = p.stand_on_stage[p.assessed | p.hazard_only]  # a hazard-only target is not stood on for
+        # a hazard-only stand-on vessel is stood on for at 17(a)(i) too; a hazard-only give-way one has no stage
+        stages = p.stand_on_stage[p.assessed | p.hazard_only]
         kept = (p.chosen_course_offset_rad, p.chosen_speed_factor) == (p.memory_in.course_offset_rad,
                                                                        p.memory_in.speed_factor)
         if stages.size and (stages == enc.STAND_ON_KEEP).all() and not kept:

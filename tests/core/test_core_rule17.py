@@ -6,11 +6,13 @@ import math
 
 import numpy as np
 
+from colav_explain.explain.api import explain_run
 from colav_explain.pipeline import run_scenario
 from colav_explain.planner import cost as costs
 from colav_explain.planner import encounter as enc
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.sbmpc import NOMINAL_MEMORY, PlannerMemory, plan
+from colav_explain.present.explanation_text import explanation_text
 from colav_explain.sim import target_behaviour as tb
 from colav_explain.sim.world import initial_world, step
 
@@ -116,3 +118,43 @@ def test_straight_targets_keep_course(scenario_by_id):
     for _ in range(600):
         world = step(world, 0.0, 1.0, 0.5)
     assert float(world.targets.course_rad[0]) == course
+
+
+def overtaker_far_astern(observation_of, astern_m):
+    """The own ship at 6 m/s on a route north, overtaken by an 11.3 m/s vessel ``astern_m`` behind, 30 m to starboard
+    (a straight-line CPA of 30 m): too far off for the Rule 7 assessment (its entry into the risk ring lies beyond
+    risk_time_s), but close enough that stopping would bring it inside d_safe,i within the horizon."""
+    return observation_of((0.0, 0.0, 0.0, 6.0), [("TS1", -astern_m, 30.0, 0.0, 11.3)])
+
+
+def test_a_stand_on_vessel_not_yet_assessed_stands_on(observation_of):
+    # risk entry (2 000 − ring) / 5.3 ≈ 319 s > risk_time_s = 300 s: not assessed; a stop meets TS1 at 177 s
+    p = plan(overtaker_far_astern(observation_of, 2000.0), NOMINAL_MEMORY, PARAMS)
+    ring = p.safe_distance_m[0] + PARAMS.d_close_m - PARAMS.d_safe_m
+    assert (2000.0 - ring) / 5.3 > PARAMS.risk_time_s
+    assert not p.assessed[0] and p.encounter.situation.tolist() == [enc.OVERTAKEN]
+    assert enc.STAND_ON_STAGES[int(p.stand_on_stage[0])] == "17(a)(i)"
+    assert int(p.costed_stand_on_stage[0]) == enc.STAND_ON_KEEP
+    # the planner sees it (the stop runs into it within the horizon; standing on meets it in the tail) ...
+    stop = p.candidate_index(0.0, 0.0)
+    assert p.hazard_only[0] and p.measures.hazard[stop, 0] > 0.0
+    assert p.measures.tail_hazard[p.nominal_index, 0] > 0.0
+    # ... and answers only for the risk its own maneuver adds: it keeps course and speed, without a hazard
+    assert p.measures.hazard[p.nominal_index, 0] == 0.0 and p.costs["collision"][p.nominal_index] == 0.0
+    assert p.chosen_index == p.nominal_index and not p.maneuvers
+    # no COLREG rule is judged before the assessment (its violation codes wait for it)
+    assert np.all(p.measures.violation[:, 0] == costs.NO_VIOLATION)
+
+
+def test_a_stand_on_vessel_acts_only_once_the_give_way_vessel_has_not(scenario_of):
+    run = run_scenario(scenario_of((0.0, 0.0, 0.0, 6.0), [("TS1", -2000.0, 30.0, 0.0, 11.3)], duration_s=500.0))
+    first = next(p for p in run.plans if p.maneuvers)
+    assert first.assessed[0] and int(first.stand_on_stage[0]) >= enc.STAND_ON_MAY_ACT  # 17(a)(ii) or (b)
+    # the explanation says why it stands on before the assessment
+    text = explanation_text(explain_run(run, at_time_s=0.0))
+    assert ("TS1: not yet assessed (no risk of collision yet: assessed 5 min 00 s before it comes close), "
+            "being overtaken, own ship stands on, Rule 17(a)(i)") in text
+    kept = [p for p in run.plans if int(p.stand_on_stage[0]) == enc.STAND_ON_KEEP]
+    assert kept and not any(p.maneuvers for p in kept)
+    d = np.hypot(run.own_north_m - run.targets_north_m[0], run.own_east_m - run.targets_east_m[0])
+    assert d.min() > PARAMS.d_safe_m

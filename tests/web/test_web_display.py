@@ -140,6 +140,9 @@ def test_pure_functions_in_the_browser(shared: Any, live: LiveServer) -> None:
           overlap,
           note: f.targetNote({ assessed: false, hazard_only: true, unassessed_reason: 'no risk yet' }, 95, words, 'm'),
           far: f.targetNote({ assessed: false, hazard_only: false, unassessed_reason: 'passed' }, 800, words, 'm'),
+          standing: f.targetNote({ assessed: false, hazard_only: false, unassessed_reason: 'no risk yet',
+                                   situation: 'overtaken', role: 'stand-on', clause: '17(a)(i)',
+                                   stand_on_stage: '17(a)(i)', costed_stand_on_stage: '17(a)(i)' }, null, words, 'm'),
           assessedNote: f.targetNote({ assessed: true, stand_on_stage: '17(a)(i)' }, 300, words),
           situations: SITUATIONS.map(([situation, role, clause, stage, costed]) => f.situationWords(
             { assessed: true, situation, role, clause, stand_on_stage: stage, costed_stand_on_stage: costed }, words)),
@@ -166,6 +169,8 @@ def test_pure_functions_in_the_browser(shared: Any, live: LiveServer) -> None:
     unassessed = words.WORDS["not_assessed"]
     assert r["note"] == f"{unassessed} (no risk yet) — passes 95 m on the proposed maneuver"
     assert r["far"] == f"{unassessed} (passed)"  # no hazard: no CPA along the proposed maneuver
+    # a stand-on vessel not yet assessed is stood on for already: its duty is said, as in the text
+    assert r["standing"] == f"{unassessed} (no risk yet), {words.situation('overtaken', 'stand-on', '17(a)(i)', False)}"
     # the page words situations, roles, Rule 17 stages and their set-aside with the server's table, as the text does
     assert r["situations"] == [words.situation(sit, role, clause, stage == "17(a)(i)" and costed != stage)
                                for sit, role, clause, stage, costed in SITUATIONS]

@@ -206,7 +206,8 @@ def _choose(total: Array, offsets: Array, factors: Array) -> int:
 SITUATION, STAGE, COST_STAGE = range(3)
 """Rows of the assessment's int block: the situation (a held one kept for a target still in play,
 ``PlannerMemory.situations``); the Rule 17 stage per assessed target (``encounter.stand_on_stage``), never going
-back from 17(a)(ii)/(b) once reached (``PlannerMemory.stand_on``); the stage the costs are computed with first:
+back from 17(a)(ii)/(b) once reached (``PlannerMemory.stand_on``), and 17(a)(i) for a stand-on vessel within d_init
+not yet assessed nor passed; the stage the costs are computed with first:
 17(a)(i) lifted to none when the own ship acts anyway (a give-way duty to an assessed target, or a stand-on target
 past 17(a)(i))."""
 RANGE, BEARING, RELATIVE_BEARING, ASPECT, CPA, TCPA, CONTACT, SAFE, VN, VE = range(10)
@@ -340,9 +341,16 @@ def _assess_kernel(own: tuple[float, float, float, float, float, float, float, f
         if candidate and held > 0:
             code = held
         assessed = candidate and code != enc.NONE
-        stage = enc.stand_on_stage(code if assessed else enc.NONE, cpa, entry, safe, may_act_s, must_act_s)
-        if stage != enc.STAND_ON_NONE:
+        unpassed = near and not was_passed  # within d_init, neither passed now nor remembered as passed
+        stage = enc.stand_on_stage(code if assessed or unpassed else enc.NONE, cpa, entry, safe, may_act_s, must_act_s)
+        if assessed and stage != enc.STAND_ON_NONE:
             stage = max(stage, memory[HELD_STAGE, i])
+        elif stage != enc.STAND_ON_NONE:
+            # a stand-on vessel stands on before the Rule 7 assessment too (item 22 of docs/planner.md): not yet
+            # assessed, the track enters the risk ring, and so d_safe,i, later than risk_time_s, past the may-act
+            # point; the planner may see it already (a candidate that runs into it, the tail), and answers only for
+            # the risk its own maneuver adds (17(a)(i))
+            stage = enc.STAND_ON_KEEP
         codes[SITUATION, i], codes[STAGE, i] = code, stage
         values[CONTACT, i], values[SAFE, i] = contact, safe
         flags[PASSED, i], flags[ASSESSED, i] = passed, assessed

@@ -78,6 +78,8 @@ def _situation_line(s: TargetSituation, params: SbmpcParams) -> str:
     if not s.assessed:
         why = w.unassessed_reason(s.passed, s.range_m, params.d_init_m, params.risk_time_s)
         head = f"{s.target_id}: {w.WORDS['not_assessed']} ({why})"
+        if s.stand_on_stage == "17(a)(i)":  # a stand-on vessel stood on before its assessment too
+            head += f", {w.situation(s.situation, s.role, s.clause, s.free_to_act)}"
     else:
         head = f"{s.target_id}: {w.situation(s.situation, s.role, s.clause, s.free_to_act)}"
     where = f"range {w.distance(s.range_m)}, bearing {w.course(s.bearing_rad)}"

@@ -102,7 +102,11 @@ function setAside(situation) {
  * keeps her course and speed)", with the Rule 17(a)(i) set-aside said; null for a target not assessed.
  */
 export function situationWords(situation, words) {
-  if (!situation.assessed) return null;
+  return situation.assessed ? dutyWords(situation, words) : null;
+}
+
+/** The situation, role and Rule clause of a target, whether assessed or not. */
+function dutyWords(situation, words) {
   const role = situation.situation === "head-on" ? "" : words.roles[situation.role]; // in a head-on both give way
   let rule = situation.clause ? `, Rule ${situation.clause} (${words.clauses[situation.clause]})` : "";
   if (setAside(situation)) rule += `, ${words.free_to_act}`;
@@ -111,12 +115,14 @@ export function situationWords(situation, words) {
 
 /**
  * Why a target not assessed is shown as it is (null when assessed): the server's reason
- * (`unassessed_reason`, worded as in the explanation text) and, when some candidate passes it inside its
- * safety distance, the CPA along the proposed maneuver (`factCpaM`).
+ * (`unassessed_reason`, worded as in the explanation text), the own ship's Rule 17(a)(i) duty when it stands
+ * on for the target already, and, when some candidate passes it inside its safety distance, the CPA along the
+ * proposed maneuver (`factCpaM`).
  */
 export function targetNote(situation, factCpaM, words, unit = "nm") {
   if (situation.assessed) return null;
-  const note = `${words.not_assessed} (${situation.unassessed_reason})`;
+  const duty = situation.stand_on_stage === "17(a)(i)" ? `, ${dutyWords(situation, words)}` : "";
+  const note = `${words.not_assessed} (${situation.unassessed_reason})${duty}`;
   if (!situation.hazard_only || factCpaM == null) return note;
   return `${note} — passes ${distance(factCpaM, unit)} on the proposed maneuver`;
 }
