@@ -665,8 +665,6 @@ def _plan_kernel(own: tuple[float, float, float, float, float, float, float, flo
     for i in range(n):
         n_assessed += assessed[i]
     for detect in (True, False):
-        if detect and n_assessed == n:
-            continue
         columns = ~assessed if detect else rest
         if not columns.any():
             continue
