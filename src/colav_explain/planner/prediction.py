@@ -303,8 +303,8 @@ def _roll(nodes: Array, release: Array, lane: NDArray[np.int64], begin: NDArray[
         north[i], east[i], course[i], cos_course[i], sin_course[i], speed[i] = \
             start[0, j], start[1, j], start[2, j], start[3, j], start[4, j], start[5, j]
         course_cmd[i], speed_cmd[i] = course[i], speed[i]
-    active_leg, cross, course_ref = np.empty(n_run, dtype=np.int64), np.empty(n_run), np.empty(n_run)
-    lane_legs = np.empty((5, n_run))  # each rollout's active leg (``_load_leg``): the LOS pass reads no leg table
+    active_leg, cross, course_ref = np.empty(n_run, dtype=np.int64), np.empty(n_lanes), np.empty(n_lanes)
+    lane_legs = np.zeros((5, n_lanes))  # each rollout's active leg (``_load_leg``; zeros until it begins)
     offset = np.empty(n_run)
     # the rollouts still held, in order (a shrinking list), and the target that held each at the last node
     held, holding = np.empty(n_run, dtype=np.int64), np.zeros(n_run, dtype=np.int64)
@@ -329,9 +329,12 @@ def _roll(nodes: Array, release: Array, lane: NDArray[np.int64], begin: NDArray[
                 if leg_done_kernel(legs, acceptance_radius_m, north[i], east[i], active_leg[i]):
                     active_leg[i] = active_leg_kernel(legs, acceptance_radius_m, north[i], east[i], active_leg[i] + 1)
                     _load_leg(lane_legs, i, legs, active_leg[i])
-        # the cross-track errors and LOS courses: no call, no gather, so that LLVM vectorises the loop (unsigned
-        # indices: no negative-index wrap-around)
-        for i in range(np.uint64(n_begun)):
+        # the cross-track errors and LOS courses: no call, no gather (the pass reads no leg table), so that LLVM
+        # vectorises the loop (unsigned indices: no negative-index wrap-around); over whole vectors of lanes, as the
+        # RK4 pass (those past the rollouts begun, on zero legs, dropped): a vector loop leaves the rest of its count
+        # to a scalar copy, which took most of the pass's time with 39 rollouts (7 of them)
+        n_step = min(-(-n_begun // _LANES) * _LANES, n_lanes)
+        for i in range(np.uint64(n_step)):
             cross[i] = cross_track(north[i] - lane_legs[0, i], east[i] - lane_legs[1, i], lane_legs[3, i],
                                    lane_legs[4, i])
             course_ref[i] = los_angle(lane_legs[2, i], lookahead_m, cross[i])
@@ -360,7 +363,6 @@ def _roll(nodes: Array, release: Array, lane: NDArray[np.int64], begin: NDArray[
         for i in range(n_begun):
             course_cmd[i] = course_ref[i] + offset[i]
             wrapping += not wrap_free(course[i], course_cmd[i])
-        n_step = min(-(-n_begun // _LANES) * _LANES, n_lanes)
         if small and wrapping == 0:
             _advance(n_step, north, east, course, cos_course, sin_course, speed, course_cmd, speed_cmd, constants,
                      step_s, False)
