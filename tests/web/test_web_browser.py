@@ -92,7 +92,15 @@ def test_playback_transport_and_keyboard(open_page: Any) -> None:
     key(page, "-")
     assert xai(page)["rate"] == 8
     key(page, "Space")
-    page.clock.run_for(120_000)
+    start_ms = page.evaluate("performance.now()")
+    page.clock.run_for(500)
+    s = xai(page)
+    elapsed_s = (page.evaluate("performance.now()") - start_ms) / 1000.0
+    assert s["playing"] and dp < s["time"] <= dp + 8.0 * elapsed_s + 1e-9, (s["time"], dp, elapsed_s)
+    # on to the end: a jump of the clock (a closed laptop lid, opened again) fires the next frame once, and the time
+    # stops at the duration (running every frame of 120 s took about 100 s of the suite)
+    page.clock.fast_forward(120_000)
+    page.clock.run_for(100)
     s = xai(page)
     assert s["time"] == s["duration"] and not s["playing"]
     assert text(page, "time").startswith(f"t = {s['duration']:.1f} s")
