@@ -12,7 +12,7 @@ BASE = {"errors", "units", "geometry", "jit"}
 LAYERS = ["scenario", "sim", "planner", "pipeline", "explain", "batch", "present", "cli"]
 MODULE_LAYER = {"pipeline": "pipeline", "run_setup": "pipeline", "metrics": "pipeline", "summary": "pipeline",
                 "seamanship": "pipeline",
-                "bench": "cli", "cli": "cli", "__main__": "cli", "__init__": "cli"}
+                "bench": "cli", "bench_compare": "cli", "cli": "cli", "__main__": "cli", "__init__": "cli"}
 PRESENTATION_LIBS = {"fastapi", "starlette", "uvicorn", "PIL", "matplotlib", "playwright"}
 
 

@@ -197,14 +197,16 @@ def time_interleaved(cases: list[Case]) -> list[Timing]:
             for case, (cpu, wall) in zip(cases, samples, strict=True)]
 
 
-def _subprocess(args: list[str], cache_dir: str | None) -> tuple[float, float, str]:
-    """Run a fresh interpreter with this package on its path; its wall and CPU time (s) and standard output.
+def subprocess_times(args: list[str], cache_dir: str | None,
+                     package_root: str | None = None) -> tuple[float, float, str]:
+    """Run a fresh interpreter with a package on its path; its wall and CPU time (s) and standard output.
 
-    As a shell starts it: Python's bytecode cache on even where ``PYTHONDONTWRITEBYTECODE`` is set here (with it,
-    every process would compile each of the package's modules from source again, ~0.3 s).
+    The package is this one, or the one in ``package_root`` (the directory holding ``colav_explain``). As a shell
+    starts it: Python's bytecode cache on even where ``PYTHONDONTWRITEBYTECODE`` is set here (with it, every process
+    would compile each of the package's modules from source again, ~0.3 s).
     """
     env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
-    package_root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    package_root = package_root or os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     env["PYTHONPATH"] = os.pathsep.join(p for p in (package_root, env.get("PYTHONPATH")) if p)
     if cache_dir is not None:
         env["NUMBA_CACHE_DIR"] = cache_dir
@@ -232,21 +234,21 @@ def cold_start(repeats: int) -> dict[str, Any]:
     kernel even right after a source change; each empty-cache process gets its own new ``NUMBA_CACHE_DIR``.
     The kernel counts of each process say which it was.
     """
-    _subprocess(["-c", _FIRST_PLAN], None)
-    _subprocess(_RUN_TRIAL_1, None)
+    subprocess_times(["-c", _FIRST_PLAN], None)
+    subprocess_times(_RUN_TRIAL_1, None)
     out: dict[str, Any] = {}
     for label, empty in (("warm_cache", False), ("empty_cache", True)):
         samples = []
         for _ in range(repeats):
             with tempfile.TemporaryDirectory(prefix="colav-numba-") as tmp:
-                wall, cpu, stdout = _subprocess(["-c", _FIRST_PLAN], tmp if empty else None)
+                wall, cpu, stdout = subprocess_times(["-c", _FIRST_PLAN], tmp if empty else None)
             samples.append({"process_wall_s": wall, "process_cpu_s": cpu, **json.loads(stdout)})
         out[label] = _figures(samples)
-    runs = [_subprocess(_RUN_TRIAL_1, None)[:2] for _ in range(repeats)]
+    runs = [subprocess_times(_RUN_TRIAL_1, None)[:2] for _ in range(repeats)]
     out["run_trial_1"] = _figures([{"process_wall_s": wall, "process_cpu_s": cpu} for wall, cpu in runs])
     samples = []
     for _ in range(repeats):
-        wall, cpu, stdout = _subprocess(["-c", _RUN_PARTS], None)
+        wall, cpu, stdout = subprocess_times(["-c", _RUN_PARTS], None)
         parts = json.loads(stdout)
         samples.append({"start_and_exit_wall_s": wall - parts["in_process_wall_s"],
                         "start_and_exit_cpu_s": cpu - parts["in_process_cpu_s"], **parts})

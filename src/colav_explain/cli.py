@@ -88,8 +88,13 @@ def _cmd_generate(args: argparse.Namespace) -> int:
 def _cmd_bench(args: argparse.Namespace) -> int:
     from colav_explain.bench import format_report, run_benchmarks
 
-    if args.repeats < 1 or args.cold_repeats < 0:
-        raise InputError("bench: expected --repeats >= 1 and --cold-repeats >= 0")
+    if args.repeats < 1 or args.cold_repeats < 0 or args.pairs < 1:
+        raise InputError("bench: expected --repeats >= 1, --cold-repeats >= 0 and --pairs >= 1")
+    if args.baseline is not None:
+        from colav_explain.bench_compare import compare, format_comparison
+
+        comparison = compare(args.baseline, pairs=args.pairs)
+        return _emit(format_comparison(comparison), comparison, args.json)
     report = run_benchmarks(repeats=args.repeats, cold_repeats=args.cold_repeats)
     return _emit(format_report(report), report, args.json)
 
@@ -380,6 +385,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--repeats", type=int, default=50, help="calls per planner case (default 50; fewer for the rest)")
     p.add_argument("--cold-repeats", type=int, default=3, metavar="N",
                    help="fresh processes per cold-start figure (default 3; 0 skips the cold start)")
+    p.add_argument("--baseline", metavar="SRC", help="instead, compare the planner with the checkout whose src/ "
+                   "directory is SRC: alternating fresh processes, ratios per pair")
+    p.add_argument("--pairs", type=int, default=10, help="with --baseline: pairs of processes (default 10)")
     p.add_argument("--json", metavar="OUT", help="also write the report as JSON to OUT ('-' for stdout only)")
     p.set_defaults(func=_cmd_bench)
     return parser
