@@ -197,6 +197,10 @@ def time_interleaved(cases: list[Case]) -> list[Timing]:
             for case, (cpu, wall) in zip(cases, samples, strict=True)]
 
 
+PACKAGE_ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+"""The directory holding this ``colav_explain`` package (a checkout's ``src/``)."""
+
+
 def subprocess_times(args: list[str], cache_dir: str | None,
                      package_root: str | None = None) -> tuple[float, float, str]:
     """Run a fresh interpreter with a package on its path; its wall and CPU time (s) and standard output.
@@ -206,7 +210,7 @@ def subprocess_times(args: list[str], cache_dir: str | None,
     would compile each of the package's modules from source again, ~0.3 s).
     """
     env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
-    package_root = package_root or os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    package_root = package_root or PACKAGE_ROOT
     env["PYTHONPATH"] = os.pathsep.join(p for p in (package_root, env.get("PYTHONPATH")) if p)
     if cache_dir is not None:
         env["NUMBA_CACHE_DIR"] = cache_dir

@@ -17,7 +17,7 @@ import statistics
 import subprocess
 from typing import Any
 
-from colav_explain.bench import subprocess_times
+from colav_explain.bench import PACKAGE_ROOT, subprocess_times
 from colav_explain.errors import InputError
 
 CASES = ((1, "plan(), 1 target (head-on)"), (4, "plan(), 4 targets"))
@@ -69,7 +69,7 @@ def _process(root: str, rounds: int, calls: int) -> list[float]:
 
 def compare(baseline_src: str, pairs: int = 10, rounds: int = 15, calls: int = 20) -> dict[str, Any]:
     """Time this checkout against the one at ``baseline_src`` (module docstring); a JSON-ready report."""
-    base, here = baseline_root(baseline_src), os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    base, here = baseline_root(baseline_src), PACKAGE_ROOT
     for root in (base, here):  # untimed: each checkout's kernels compiled or loaded into its cache
         _process(root, 1, 1)
     samples: dict[str, list[list[float]]] = {"baseline": [], "current": []}
