@@ -91,8 +91,8 @@ def test_playback_transport_and_keyboard(open_page: Any) -> None:
     assert xai(page)["time"] == dp
     key(page, "-")
     assert xai(page)["rate"] == 8
+    start_ms = page.evaluate("performance.now()")  # before play, as above: the clock runs from the key press on
     key(page, "Space")
-    start_ms = page.evaluate("performance.now()")
     page.clock.run_for(500)
     s = xai(page)
     elapsed_s = (page.evaluate("performance.now()") - start_ms) / 1000.0
