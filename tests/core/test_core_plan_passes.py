@@ -84,14 +84,14 @@ def two_full_passes(observation: Observation, memory: sbmpc.PlannerMemory, param
     decision = sbmpc._decide_kernel(got, side, ahead, rules, inner_array(codes, np.int64), inner_array(values),
                                     inner_array(flags, np.bool_), offsets, factors, maneuvering, keep,
                                     float(memory.course_offset_rad), float(memory.speed_factor),
-                                    sbmpc._recent_change(observation, memory, params), weights)
+                                    sbmpc._recent_change(observation, memory, params), memory.release_due, weights)
     return again, pred, measured, decision
 
 
 def check(observation: Observation, memory: sbmpc.PlannerMemory, params: SbmpcParams) -> bool:
     """``plan()`` against :func:`two_full_passes`, bit for bit; returns ``again``."""
     again, pred, (got, side, ahead, _), decision = two_full_passes(observation, memory, params)
-    chosen, _, out, _, judged, judged_rules, terms = decision
+    chosen, _, out, _, judged, judged_rules, terms, _ = decision
     result = sbmpc.plan(observation, memory, params)
     np.testing.assert_array_equal(result.prediction.nodes, pred.nodes)
     np.testing.assert_array_equal(result.prediction.return_time_s, pred.return_time_s)

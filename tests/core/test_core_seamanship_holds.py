@@ -1,5 +1,6 @@
-"""Seamanship changes 19-21 (docs/planner.md): "switching sides" only with the overtaker close, every target in play
-holds the maneuver, and a vessel ahead is not passed because the own ship has stopped."""
+"""Seamanship changes 19-21 and 23 (docs/planner.md): "switching sides" only with the overtaker close, every target in
+play holds the maneuver, a vessel ahead is not passed because the own ship has stopped or slowed, and a speed
+reduction is not released while a vessel is stood on for at 17(a)(i)."""
 
 from __future__ import annotations
 
@@ -13,7 +14,10 @@ from colav_explain.planner import cost as costs
 from colav_explain.planner import encounter as enc
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.sbmpc import NOMINAL_MEMORY, PlannerMemory, plan
+from colav_explain.scenario.model import Scenario
 from colav_explain.seamanship import run_figures
+from colav_explain.sim.state import Observation
+from colav_explain.sim.world import initial_world, observe
 
 PARAMS = SbmpcParams()
 U = 8.0
@@ -109,3 +113,82 @@ def test_the_stop_is_held_while_the_vessels_it_answers_are_in_play(observation_o
     assert p.memory_out.passed == ()
     resume = p.candidate_index(0.0, 1.0)
     assert p.costs["speed_change"][resume] == PARAMS.k_dp * 1.0 + PARAMS.switch_cost
+
+
+HALF = (0.0, 0.0, 0.0, U / 2.0)
+"""The own ship at half speed on its route (north, route speed U) after giving way."""
+
+
+def at_route_speed(scenario: Scenario, route_speed_mps: float = U) -> Observation:
+    """The t = 0 observation of ``scenario`` with its route speed set (the own ship then goes slower than it)."""
+    own = scenario.own_ship
+    return observe(initial_world(replace(scenario, own_ship=replace(own, route=replace(own.route,
+                                                                                        speed_mps=route_speed_mps)))))
+
+
+def test_a_slower_vessel_ahead_met_beyond_the_horizon_at_route_speed_is_not_passed_while_the_own_ship_slows(
+        scenario_of):
+    # TS1 ahead at 5 m/s, the own ship at 4 m/s after slowing for it: the range opens, but resuming U = 8 m/s
+    # closes it at 3 m/s and brings TS1 inside d_safe,i after ~430 s: beyond the horizon (300 s), within the tail
+    # the costs look at (another horizon). Still not "finally past and clear" (Rule 13(d)): it stays in play
+    # and the speed reduction is kept, not released and retaken when the next plans see TS1 again
+    obs = at_route_speed(scenario_of(HALF, [("TS1", 1450.0, 0.0, 0.0, 5.0)]))
+    p = plan(obs, PlannerMemory(0.0, 0.5, in_play=("TS1",), changed_at_s=-100.0), PARAMS)
+    assert float(p.encounter.tcpa_s[0]) == 0.0 and p.encounter.range_m[0] > p.safe_distance_m[0]  # range opening
+    entry_s = (float(p.encounter.range_m[0]) - float(p.safe_distance_m[0])) / (U - 5.0)
+    assert PARAMS.horizon_s < entry_s < 2.0 * PARAMS.horizon_s
+    assert p.active and p.memory_out.passed == () and p.memory_out.in_play == ("TS1",)
+    resume = p.candidate_index(0.0, 1.0)
+    assert p.costs["speed_change"][resume] == PARAMS.k_dp * 0.5 + PARAMS.switch_cost
+    assert (p.chosen_course_offset_rad, p.chosen_speed_factor) == (0.0, 0.5)
+    # twice as far ahead, the route speed does not bring it close within the planner's look-ahead: passed
+    far = plan(at_route_speed(scenario_of(HALF, [("TS1", 2000.0 + 2.0 * PARAMS.horizon_s * (U - 5.0), 0.0, 0.0,
+                                                          5.0)])),
+               PlannerMemory(0.0, 0.5, in_play=("TS1",), changed_at_s=-100.0), PARAMS)
+    assert far.memory_out.passed == ("TS1",) and far.memory_out.in_play == ()
+
+
+def test_overtaking_after_slowing_for_a_big_ship_ahead_makes_no_quick_changes(scenario_of):
+    # gen-overtaking-telemetron-s2027-003 turned about: a 196 m ship 1 km ahead at 5.6 m/s, the own ship at 8.6 m/s
+    # halves its speed. Before change 23 TS1 counted as passed at 260 s (its entry at route speed just beyond
+    # the 300 s Rule 7 window), the own ship resumed its speed and turned 45° to port 10 s later
+    run = run_scenario(scenario_of((0.0, 0.0, 0.0, 8.6), [("TS1", 1008.0, -109.0, 3.55, 5.58)],
+                                   target_length_m=195.6, duration_s=640.0))
+    f = run_figures(run)
+    assert f.quick_changes == 0
+    (ts1,) = f.targets
+    assert ts1.clearance_m >= ts1.required_m
+    assert all("TS1" in p.memory_out.in_play for p in run.plans)  # never released while still ahead
+
+
+def test_a_speed_reduction_is_not_released_while_a_vessel_is_stood_on_for(scenario_of):
+    # TS1, the crosser the own ship slowed for, is past (Rule 8(e) would release the speed reduction), but TS2
+    # crossing from port is stood on for at 17(a)(i), not assessed yet, a hazard only for some candidates: the
+    # stand-on vessel keeps her course and speed (gen-multi-telemetron-s2027-020 sped up here), so leaving the
+    # reduction pays the switching cost and it is kept
+    ts2 = ("TS2", 1200.0, -1140.0, 90.0, 6.0)
+    memory = PlannerMemory(0.0, 0.5, in_play=("TS1", "TS2"), changed_at_s=-100.0)
+    p = plan(at_route_speed(scenario_of(HALF, [PASSED_CROSSER, ts2])), memory, PARAMS)
+    assert p.memory_out.passed == ("TS1",)
+    assert p.assessed.tolist() == [False, False] and p.hazard_only.tolist() == [False, True]
+    assert enc.SITUATIONS[int(p.encounter.situation[1])] == "crossing-stand-on"
+    assert int(p.costed_stand_on_stage[1]) == enc.STAND_ON_KEEP
+    resume = p.candidate_index(0.0, 1.0)
+    assert p.measures.hazard[resume].tolist() == [0.0, 0.0]  # resuming would be clear: only the rule keeps it
+    assert p.costs["speed_change"][resume] == PARAMS.k_dp * 0.5 + PARAMS.switch_cost
+    assert (p.chosen_course_offset_rad, p.chosen_speed_factor) == (0.0, 0.5)
+    # the release is deferred, not lost: at the first plan that stands on for none (TS2 gone, a slower vessel ahead
+    # keeping the planner active), leaving the reduction pays no switching cost, as at the passing itself
+    assert p.memory_out.release_due
+    ahead = at_route_speed(scenario_of(HALF, [PASSED_CROSSER, ("TS3", 1500.0, 0.0, 0.0, 3.0)]))
+    later = plan(ahead, replace(p.memory_out, in_play=("TS3",)), PARAMS)
+    assert later.active and later.memory_out.passed == ("TS1",) and "TS3" in later.memory_out.in_play
+    resume = later.candidate_index(0.0, 1.0)
+    assert later.costs["speed_change"][resume] == PARAMS.k_dp * 0.5
+    assert not later.memory_out.release_due
+    due_none = plan(ahead, replace(p.memory_out, in_play=("TS3",), release_due=False), PARAMS)
+    assert due_none.costs["speed_change"][resume] == PARAMS.k_dp * 0.5 + PARAMS.switch_cost
+    # without a vessel stood on for, the same passing releases it: nothing is left in play, back to the route
+    alone = plan(at_route_speed(scenario_of(HALF, [PASSED_CROSSER])), replace(memory, in_play=("TS1",)), PARAMS)
+    assert alone.memory_out.passed == ("TS1",) and not alone.active
+    assert (alone.chosen_course_offset_rad, alone.chosen_speed_factor) == (0.0, 1.0)

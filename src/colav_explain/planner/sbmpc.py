@@ -58,6 +58,10 @@ class PlannerMemory:
     new situation, unless a new risk of collision develops (its straight-line track entering d_safe,i within
     ``risk_time_s``, Rule 7); a ship that has passed astern of a crosser and returns to its route is not
     overtaking it. Its hazard still counts in the collision term like any other target's."""
+    release_due: bool = False
+    """A speed reduction in force whose release (Rule 8(e): a target in play first passed and clear) waits while a
+    vessel in play is stood on for at 17(a)(i), which outranks it: the release comes at the first plan that stands on
+    for none, unless the maneuver changes first."""
 
 
 SLOWED = 0.9
@@ -368,9 +372,10 @@ def _assess_kernel(own: tuple[float, float, float, float, float, float, float, f
         codes[COST_STAGE, i] = enc.STAND_ON_NONE if acting and codes[STAGE, i] == enc.STAND_ON_KEEP else codes[STAGE, i]
     course_ref_rad, leg = guide_kernel(legs, lookahead_m, acceptance_m, own_north_m, own_east_m, leg)
     # passed and clear: below SLOWED of the route speed, the straight-line track of the own ship from here on the
-    # autopilot's course at U_ref must not bring the target inside d_safe,i within risk_time_s (the return test of
-    # the prediction, item 10 of docs/planner.md): a slower vessel ahead whose range opens only because the own ship
-    # has stopped is not passed (Rule 13(d): "finally past and clear"); it stays in play
+    # autopilot's course at U_ref must not bring the target inside d_safe,i within the planner's whole look-ahead,
+    # the horizon and the straight-line tail beyond it (``cost.measure_kernel``'s tail_s = horizon_s; the return
+    # test of the prediction, item 10 of docs/planner.md): a slower vessel ahead whose range opens only because the
+    # own ship has slowed is not passed (Rule 13(d): "finally past and clear"); it stays in play
     slowed = not own_speed_mps >= SLOWED * route_speed_mps
     back_vn_mps, back_ve_mps = route_speed_mps * np.cos(course_ref_rad), route_speed_mps * np.sin(course_ref_rad)
     for i in range(n):
@@ -379,7 +384,7 @@ def _assess_kernel(own: tuple[float, float, float, float, float, float, float, f
             wn, we = values[VN, i] - back_vn_mps, values[VE, i] - back_ve_mps
             pn, pe = north_m[i] - own_north_m, east_m[i] - own_east_m
             w2 = wn * wn + we * we
-            t = min(max(-(pn * wn + pe * we) / max(w2, 1e-12), 0.0), risk_time_s)
+            t = min(max(-(pn * wn + pe * we) / max(w2, 1e-12), 0.0), 2.0 * horizon_s)
             clear = np.hypot(pn + wn * t, pe + we * t) > values[SAFE, i]
         flags[PASSED_CLEAR, i] = flags[PASSED, i] and clear
         was_in_play = memory[WAS_IN_PLAY, i] != 0
@@ -548,8 +553,8 @@ def _decide_kernel(measured: Array, side_at_cpa: NDArray[np.int64], crosses_ahea
                    measured_codes: NDArray[np.int64], codes: NDArray[np.int64], values: Array,
                    flags: NDArray[np.bool_], course_offsets_rad: Array, speed_factors: Array,
                    maneuvering: NDArray[np.bool_], keep_index: int, last_offset_rad: float, last_factor: float,
-                   recent: bool, weights: Array
-                   ) -> tuple[int, bool, NDArray[np.bool_], NDArray[np.int64], Array, NDArray[np.int64], Array]:
+                   recent: bool, due: bool, weights: Array
+                   ) -> tuple[int, bool, NDArray[np.bool_], NDArray[np.int64], Array, NDArray[np.int64], Array, bool]:
     """From the measures (``cost.measure_kernel``) to the choice, in one call (items 14–21 of docs/planner.md).
 
     The targets that hold the maneuver (:func:`_answering`) are known by now (the rollout ran with them).
@@ -562,15 +567,18 @@ def _decide_kernel(measured: Array, side_at_cpa: NDArray[np.int64], crosses_ahea
        and no "switching sides" with an overtaker outside d_close,i (``cost._without_side_switches_far_astern``).
     3. Active when a target is assessed or hazard-only or the last change is recent; while a maneuver is in force,
        leaving it pays the switching cost, not at the plan where a speed reduction is released (Rule 8(e): a target
-       in play first passed and clear, the next action chosen afresh). The seven terms (``cost._terms_kernel``) and
+       in play first passed and clear, or a release ``due`` from an earlier plan, the next action chosen afresh)
+       unless a target in play is still stood on for at 17(a)(i) (the own ship keeps her course and speed): the
+       release is then deferred. The seven terms (``cost._terms_kernel``) and
        the cheapest candidate (:func:`_choose`).
 
     ``measured``, ``side_at_cpa``, ``crosses_ahead``, ``measured_codes`` are ``cost.measure_kernel``'s blocks;
     ``codes``, ``values``, ``flags`` :func:`_assess_kernel`'s, ``weights`` :func:`_packed`'s; ``last_offset_rad``,
-    ``last_factor`` the memory's offsets and ``recent`` whether they changed within ``hold_s``. Returns
+    ``last_factor`` the memory's offsets, ``recent`` whether they changed within ``hold_s`` and ``due`` the memory's
+    deferred release (``PlannerMemory.release_due``). Returns
     the chosen index, ``active``, the (2, n) flags ``HAZARD_ONLY``, ``STAYS_IN_PLAY``, the (n,) costed Rule 17
     stages, the (2, k, n) counted hazards and their times, the (2, k, n) violation and transition codes and the
-    (8, k) terms and total.
+    (8, k) terms and total, and whether a release was deferred.
     """
     kappa, kappa_against, kappa_tc, k_p, k_chi_starboard, k_chi_port, k_dp, k_dchi_starboard, k_dchi_port, \
         min_alteration_rad, switch_cost, recent_switch_cost, band, d_close_m, d_safe_m = weights
@@ -609,7 +617,13 @@ def _decide_kernel(measured: Array, side_at_cpa: NDArray[np.int64], crosses_ahea
     if not active:
         last_offset_rad, last_factor = 0.0, 1.0
     in_force = active and (last_offset_rad != 0.0 or last_factor != 1.0 or recent)
-    released = last_factor < 1.0 and flags[RELEASING].any()
+    # Rule 17(a)(i) outranks the release: while a target in play is still stood on for (its costed stage 17(a)(i)),
+    # the own ship keeps her course and the speed she has, so the speed reduction is not released for free yet
+    standing_on = False
+    for i in range(n):
+        standing_on = standing_on or ((assessed[i] or out[HAZARD_ONLY, i]) and cost_stage[i] == enc.STAND_ON_KEEP)
+    releasing = last_factor < 1.0 and (flags[RELEASING].any() or due)
+    released = releasing and not standing_on
     switch = recent_switch_cost if recent else (0.0 if released else switch_cost)
     terms = costs._terms_kernel(judged[0], rules[0], rules[1], situation, course_offsets_rad, speed_factors,
                                 last_offset_rad, last_factor, switch if in_force else 0.0, kappa, kappa_against,
@@ -617,7 +631,8 @@ def _decide_kernel(measured: Array, side_at_cpa: NDArray[np.int64], crosses_ahea
                                 min_alteration_rad, switch_cost)
     for i in range(n):
         out[STAYS_IN_PLAY, i] = assessed[i] or out[HAZARD_ONLY, i]
-    return _choose(terms[7], course_offsets_rad, speed_factors), active, out, cost_stage, judged, rules, terms
+    return (_choose(terms[7], course_offsets_rad, speed_factors), active, out, cost_stage, judged, rules, terms,
+            releasing and standing_on)
 
 
 @njit(cache=True)
@@ -625,8 +640,8 @@ def _plan_kernel(own: tuple[float, float, float, float, float, float, float, flo
                  north_m: Array, east_m: Array, course_rad: Array, speed_mps: Array, length_m: Array,
                  memory: NDArray[np.int64], limits: Array, weights: Array, scoring: Array, course_offsets_rad: Array,
                  speed_factors: Array, maneuvering: NDArray[np.bool_], keep_index: int, last_offset_rad: float,
-                 last_factor: float, recent: bool, constants: tuple[float, float, float, float, float], n_nodes: int,
-                 basis: Array, first: NDArray[np.int64], time_s: Array) -> tuple[Any, ...]:
+                 last_factor: float, recent: bool, due: bool, constants: tuple[float, float, float, float, float],
+                 n_nodes: int, basis: Array, first: NDArray[np.int64], time_s: Array) -> tuple[Any, ...]:
     """A whole plan in one compiled call: the assessment, the rollouts and their measures, the decision.
 
     1. :func:`_assess_kernel` (``own``, ``leg``, ``legs`` … ``limits`` as it takes them).
@@ -637,7 +652,7 @@ def _plan_kernel(own: tuple[float, float, float, float, float, float, float, flo
        its first candidate with a hazard (``detect``); if such targets hold the maneuver too (:func:`_answering`),
        the rollout again with them (restarted from each release) and every column of it, else the assessed
        targets' columns of this rollout (no column stopped: those measured are complete).
-    4. :func:`_decide_kernel` (``weights``, the candidates and the memory's offsets, ``recent``).
+    4. :func:`_decide_kernel` (``weights``, the candidates and the memory's offsets, ``recent``, ``due``).
 
     ``scoring`` is K_coll, p, q, the horizon (s), the side deadband (rad) and the rollout step (s) (:func:`_packed`).
     Returns the assessment's three blocks and LOS course reference, the rollout's nodes, releases and answered
@@ -686,11 +701,11 @@ def _plan_kernel(own: tuple[float, float, float, float, float, float, float, flo
                                                 north_m, east_m, vn, ve, safe, answered, step_s)
             else:
                 rest = assessed
-    chosen, active, out, costed_stage, judged, judged_rules, terms = _decide_kernel(
+    chosen, active, out, costed_stage, judged, judged_rules, terms, deferred = _decide_kernel(
         measured, side, ahead, rules, codes, values, flags, course_offsets_rad, speed_factors, maneuvering,
-        keep_index, last_offset_rad, last_factor, recent, weights)
+        keep_index, last_offset_rad, last_factor, recent, due, weights)
     return (codes, values, flags, course_ref_rad, nodes, release, answered, targets, measured, side, ahead, out,
-            costed_stage, judged, judged_rules, terms, chosen, active)
+            costed_stage, judged, judged_rules, terms, chosen, active, deferred)
 
 
 def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -> PlanResult:
@@ -708,12 +723,12 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     time_s, basis, first, n_nodes = grid
     recent = _recent_change(observation, memory, params)
     codes, values, flags, course_ref_rad, nodes, release, answered, (tn, te), measured, side, ahead, out, \
-        costed_stage, judged, rules, terms, chosen, active = _plan_kernel(
+        costed_stage, judged, rules, terms, chosen, active, deferred = _plan_kernel(
             _own_state(observation), int(own.leg_index), kernel_array(route.legs), kernel_array(tg.north_m),
             kernel_array(tg.east_m), kernel_array(tg.course_rad), kernel_array(tg.speed_mps),
             kernel_array(tg.length_m), _memory_rows(memory, tg.ids), limits, weights, scoring, offsets, factors,
             maneuvering, keep, float(memory.course_offset_rad), float(memory.speed_factor), recent,
-            model_constants(own.model), n_nodes, basis, first, time_s)
+            memory.release_due, model_constants(own.model), n_nodes, basis, first, time_s)
     costs.frozen(codes, values, flags, tn, te, out, costed_stage, judged, rules, terms)
     pred = prediction(grid, float(params.prediction_step_s), nodes, release, answered)
     encounter = Encounter(codes[SITUATION], values[RANGE], values[BEARING], values[RELATIVE_BEARING], values[ASPECT],
@@ -729,7 +744,8 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     changed = chosen_offset != memory.course_offset_rad or chosen_factor != memory.speed_factor
     memory_out = PlannerMemory(chosen_offset, chosen_factor, held, held_stages,
                                observation.time_s if changed else memory_in.changed_at_s,
-                               tuple(compress(ids, out[STAYS_IN_PLAY].tolist())), tuple(compress(ids, stays_passed)))
+                               tuple(compress(ids, out[STAYS_IN_PLAY].tolist())), tuple(compress(ids, stays_passed)),
+                               bool(deferred) and not changed)
     return PlanResult(
         observation=observation, params=params, active=active, assessed=flags[ASSESSED], hazard_only=out[HAZARD_ONLY],
         stand_on_stage=codes[STAGE], costed_stand_on_stage=costed_stage, course_ref_rad=float(course_ref_rad),
