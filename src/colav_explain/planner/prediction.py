@@ -352,7 +352,7 @@ def _roll(nodes: Array, release: Array, lane: NDArray[np.int64], begin: NDArray[
                 holding[i] = _holding(north[i], east[i], node_vn[k], node_ve[k], legs, lookahead_m, active_leg[i],
                                       cross[i], speed_ref_mps, tn, te, tvn, tve, safe2, holding[i])
                 if holding[i] < 0:
-                    offset[i], speed_cmd[i] = 0.0, speed_ref_mps * 1.0
+                    offset[i], speed_cmd[i] = 0.0, speed_ref_mps
                     release[0, k], release[1, k], release[2, k], release[3, k], release[4, k], release[5, k] = \
                         t, course[i], cos_course[i], sin_course[i], speed[i], active_leg[i]
                 else:
