@@ -13,7 +13,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from colav_explain.planner.params import SbmpcParams
-from colav_explain.planner.sbmpc import NOMINAL_MEMORY, PlannerMemory, PlanResult, is_active, plan
+from colav_explain.planner.sbmpc import NOMINAL_MEMORY, PlannerMemory, PlanResult, memory_at_rest, plan
 from colav_explain.run_setup import build_params
 from colav_explain.scenario.model import Scenario
 from colav_explain.sim.state import readonly
@@ -75,7 +75,8 @@ def simulate(state: LoopState, params: SbmpcParams, dt_s: float, until_s: float,
 
     A plan is made whenever the time is a multiple of the planner period. With ``skip_inactive`` a
     plan whose planner is inactive while the autopilot is already followed is not built: its outcome
-    is known (the nominal candidate, memory reset, nothing changes). ``override(time_s)``, when it
+    is known (the nominal candidate, nothing changes, and the memory ``sbmpc.memory_at_rest``), so the run is
+    the same as without it. ``override(time_s)``, when it
     returns ``(course_offset_rad, speed_factor)``, replaces the planner at that plan time (a
     counterfactual order, e.g. the same maneuver some seconds later); the memory then carries those
     offsets. ``on_steps`` receives the loop's worlds as :class:`~colav_explain.sim.world.Steps`, each world once,
@@ -96,9 +97,9 @@ def simulate(state: LoopState, params: SbmpcParams, dt_s: float, until_s: float,
             offset, factor = forced
             memory = replace(memory, course_offset_rad=offset, speed_factor=factor,
                              changed_at_s=world.time_s if changed else memory.changed_at_s)
-        elif (k % steps_per_plan == 0 and skip_inactive and offset == 0.0 and factor == 1.0
-              and not is_active(observe(world), params, memory)):
-            memory = NOMINAL_MEMORY
+        elif (k % steps_per_plan == 0 and skip_inactive
+              and (rest := memory_at_rest(observe(world), params, memory)) is not None):
+            memory = rest
         elif k % steps_per_plan == 0:
             before = LoopState(world, memory, offset, factor)
             result = plan(observe(world), memory, params)

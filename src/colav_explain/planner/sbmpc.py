@@ -226,7 +226,7 @@ collision, the range closing and the straight-line track within d_close + (d_saf
 the wider Rule 7 ring, and a situation); a passed target kept from assessment only by that hysteresis (a Rule 7
 risk, but no new one); passed and clear (passed, and when the own ship has slowed below ``SLOWED`` of its route
 speed, also clear at its route speed); in play at the last plan (``PlannerMemory.in_play``) and not passed and
-clear; asked for by :func:`is_active` only, some candidate could bring it inside d_safe,i within the horizon (a
+clear; asked for by :func:`memory_at_rest` only, some candidate could bring it inside d_safe,i within the horizon (a
 cheap superset: the own ship stays within max(U, U_ref) t of where it is); in play at the last plan and now first
 passed and clear (a speed reduction in force is released, Rule 8(e)); and whether the memory out holds its situation
 (assessed, a situation), its Rule 17 stage (assessed, past 17(a)(i)) and counts it passed (passed after being in
@@ -449,15 +449,25 @@ def _recent_change(observation: Observation, memory: PlannerMemory, params: Sbmp
     return observation.time_s - memory.changed_at_s < params.hold_s - 1e-9
 
 
-def is_active(observation: Observation, params: SbmpcParams, memory: PlannerMemory | None = None) -> bool:
-    """Whether the planner may be active: a target assessed, or one that could come inside d_safe,i.
+def memory_at_rest(observation: Observation, params: SbmpcParams,
+                   memory: PlannerMemory = NOMINAL_MEMORY) -> PlannerMemory | None:
+    """The memory an inactive plan carries out, or None when the planner may be active.
 
-    When this is False, :func:`plan` is inactive too and chooses the nominal candidate (a superset test).
+    It may be active (a superset test) when the last change is recent or a target is assessed, kept from
+    assessment only by the memory (so the memory is kept), held in play or could come inside d_safe,i; and the plan
+    is needed when a maneuver is in force (even inactive, it returns to the route: a change). Otherwise
+    :func:`plan` is inactive, chooses the nominal candidate and returns this memory: the situations reset, only
+    the targets passed after being in play still remembered (``PlannerMemory.passed``), so a loop that skips the
+    plan goes on exactly as one that makes it.
     """
-    memory = memory or NOMINAL_MEMORY
-    # a passed target kept from assessment only by the memory keeps the planner running, so the memory is kept
-    rows = _memory_rows(memory, observation.targets.ids)
-    return bool(_assess(observation, rows, _packed(params)[0], True)[5]) or _recent_change(observation, memory, params)
+    if (memory.course_offset_rad, memory.speed_factor) != (0.0, 1.0) or _recent_change(observation, memory, params):
+        return None
+    ids = observation.targets.ids
+    _, _, flags, _, _, may_act = _assess(observation, _memory_rows(memory, ids), _packed(params)[0], True)
+    if may_act:
+        return None
+    passed = tuple(compress(ids, flags[STAYS_PASSED].tolist()))
+    return PlannerMemory(passed=passed) if passed else NOMINAL_MEMORY
 
 
 
