@@ -52,6 +52,8 @@ class RunRecord:
     plans: tuple[PlanResult, ...]
     states: tuple[LoopState, ...]
     """The loop state just before each plan (what a fork at that plan starts from)."""
+    end: LoopState
+    """The loop state at the end of the run."""
 
     def plan_index_at(self, time_s: float) -> int:
         """Index of the last plan at or before ``time_s``."""
@@ -121,19 +123,32 @@ def simulate(state: LoopState, params: SbmpcParams, dt_s: float, until_s: float,
     return LoopState(world, memory, offset, factor), None
 
 
-def run_scenario(scenario: Scenario, params: SbmpcParams | None = None) -> RunRecord:
-    """Run a scenario's closed loop over its whole duration."""
+def run_scenario(scenario: Scenario, params: SbmpcParams | None = None,
+                 on_steps: Callable[[Steps], None] | None = None,
+                 on_plan: Callable[[LoopState, PlanResult], None] | None = None) -> RunRecord:
+    """Run a scenario's closed loop over its whole duration.
+
+    ``on_steps`` and ``on_plan`` also see the loop's worlds and plans as :func:`simulate` hands them over (for a
+    digest made in the same run).
+    """
     params = params if params is not None else build_params(scenario)
     parts: list[Steps] = []
     plans: list[PlanResult] = []
     states: list[LoopState] = []
 
+    def keep_steps(steps: Steps) -> None:
+        parts.append(steps)
+        if on_steps is not None:
+            on_steps(steps)
+
     def keep_plan(before: LoopState, result: PlanResult) -> None:
         states.append(before)
         plans.append(result)
+        if on_plan is not None:
+            on_plan(before, result)
 
-    simulate(initial_state(scenario), params, scenario.time_step_s, scenario.duration_s,
-             on_steps=parts.append, on_plan=keep_plan)
+    end, _ = simulate(initial_state(scenario), params, scenario.time_step_s, scenario.duration_s,
+                      on_steps=keep_steps, on_plan=keep_plan)
     steps = Steps.join(parts)
     n_t = len(scenario.targets)
 
@@ -146,4 +161,4 @@ def run_scenario(scenario: Scenario, params: SbmpcParams | None = None) -> RunRe
         own_speed_mps=readonly(steps.own_speed_mps), target_ids=tuple(t.id for t in scenario.targets),
         targets_north_m=stack(steps.targets_north_m), targets_east_m=stack(steps.targets_east_m),
         targets_course_rad=stack(steps.targets_course_rad), targets_speed_mps=stack(steps.targets_speed_mps),
-        plans=tuple(plans), states=tuple(states))
+        plans=tuple(plans), states=tuple(states), end=end)

@@ -16,13 +16,15 @@ import pyarrow.parquet as pq
 import pytest
 from batchtools import CROSSING, HEAD_ON, scenario_doc, write_scenario
 
-from colav_explain.batch.outcome import summarise
+from colav_explain.batch.outcome import summarise, summarise_run
 from colav_explain.batch.runner import JOURNAL, read_journal, run_batch
 from colav_explain.cli import main
 from colav_explain.metrics import run_metrics
 from colav_explain.pipeline import run_scenario
+from colav_explain.planner.sbmpc import memory_at_rest
 from colav_explain.present.serialize import run_dict
-from colav_explain.scenario.io import load_scenario_file
+from colav_explain.scenario.generate import encounter_document
+from colav_explain.scenario.io import load_scenario_file, parse_scenario
 from colav_explain.scenario.library import load
 from colav_explain.units import deg
 
@@ -286,3 +288,25 @@ def test_back_on_route_is_judged_only_when_the_run_lasts_long_enough():
     row = summarise(cut).row
     assert row["back_on_route"] is None and abs(row["final_cross_track_m"]) > 25.0  # not back yet, run too short
     assert isinstance(row["final_cross_track_m"], float) and abs(row["final_cross_track_m"]) < 1e4  # still reported
+
+
+TIMINGS = ("planner_time_s", "run_time_s")
+
+
+@pytest.mark.parametrize("case", [("multi", 2027, 1, "ferry"), ("crossing-give-way", 7, 2, "telemetron")],
+                         ids=lambda c: f"{c[0]}-{c[3]}-s{c[1]}-{c[2]:03d}")
+def test_a_kept_run_is_made_once_with_the_same_digest_and_document(case):
+    # --keep-runs digests the run and writes its whole document from one run (summarise_run): the digest reads only
+    # the plans the digest-only loop makes, so the row and the compact run are summarise's, and the record is
+    # run_scenario's (gen-multi-ferry-s2027-001 skips inactive plans with passed targets in the memory)
+    doc = encounter_document(*case)
+    scenario = parse_scenario(doc, f"{doc['id']}.yaml")
+    outcome, run = summarise_run(scenario)
+    alone = summarise(scenario)
+    assert {k: v for k, v in outcome.row.items() if k not in TIMINGS} == \
+        {k: v for k, v in alone.row.items() if k not in TIMINGS}
+    assert outcome.compact == alone.compact and outcome.collision == alone.collision
+    skipped = [memory_at_rest(p.observation, run.params, before.memory) is not None
+               for before, p in zip(run.states, run.plans, strict=True)]
+    assert 0 < sum(skipped) < len(skipped)  # the digest read some plans of the run, not all
+    assert run_dict(run) == run_dict(run_scenario(scenario))

@@ -16,11 +16,11 @@ import numpy as np
 
 from colav_explain.batch.scores import DEFAULT_SCORE_PARAMS, ScoreParams, score_encounter
 from colav_explain.explain.api import explain
-from colav_explain.pipeline import LoopState, initial_state, simulate
+from colav_explain.pipeline import LoopState, RunRecord, initial_state, run_scenario, simulate
 from colav_explain.planner import encounter as enc
 from colav_explain.planner.encounter import classify
 from colav_explain.planner.params import SbmpcParams
-from colav_explain.planner.sbmpc import PlanResult
+from colav_explain.planner.sbmpc import PlanResult, memory_at_rest
 from colav_explain.run_setup import build_params
 from colav_explain.scenario.generate import generate
 from colav_explain.scenario.io import parse_scenario
@@ -162,6 +162,31 @@ def summarise(scenario: Scenario, score_params: ScoreParams = DEFAULT_SCORE_PARA
     started = time.perf_counter()
     end, _ = simulate(initial_state(scenario), params, scenario.time_step_s, scenario.duration_s,
                       on_steps=rec.on_steps, on_plan=rec.on_plan, skip_inactive=True)
+    return _digest(scenario, params, score_params, rec, end, started)
+
+
+def summarise_run(scenario: Scenario, score_params: ScoreParams = DEFAULT_SCORE_PARAMS) -> tuple[Outcome, RunRecord]:
+    """:func:`summarise` and the whole run record (every plan kept) from one run of ``scenario``.
+
+    The run makes every plan; the digest reads only those that :func:`summarise` makes, the others being the
+    inactive plans it skips (``sbmpc.memory_at_rest``), so the outcome is the same (its timings aside: the planner
+    time then includes the plans made for the record).
+    """
+    params = build_params(scenario)
+    rec = _Recorder(len(scenario.targets))
+    started = time.perf_counter()
+
+    def digest_plan(before: LoopState, result: PlanResult) -> None:
+        if memory_at_rest(result.observation, params, before.memory) is None:
+            rec.on_plan(before, result)
+
+    run = run_scenario(scenario, params, on_steps=rec.on_steps, on_plan=digest_plan)
+    return _digest(scenario, params, score_params, rec, run.end, started), run
+
+
+def _digest(scenario: Scenario, params: SbmpcParams, score_params: ScoreParams, rec: _Recorder, end: LoopState,
+            started: float) -> Outcome:
+    """The outcome of a run from its recorder and its end state (``started``: its ``time.perf_counter``)."""
     if (end.course_offset_rad, end.speed_factor) != rec.last:
         rec.changes += 1  # reset to the autopilot by inactive plans after the last active one
     a = rec.arrays()

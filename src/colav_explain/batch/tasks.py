@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from colav_explain.batch.outcome import summarise
+from colav_explain.batch.outcome import summarise, summarise_run
 from colav_explain.errors import InputError
 from colav_explain.pipeline import RunRecord, run_scenario
 from colav_explain.scenario.io import parse_scenario_text, read_bounded
@@ -91,7 +91,8 @@ def run_task(task: Task, text: str | None, read_error: str | None, keep_runs: bo
         return failure_row(task, error), {record: gzip_json({"source": task.source, "error": error})}
     try:
         scenario = parse_scenario_text(text, task.source)
-        outcome = summarise(scenario)
+        # a run kept in full is made once, with its digest; one kept for a collision is found only after the digest
+        outcome, run = summarise_run(scenario) if document is not None and keep_runs else (summarise(scenario), None)
     except InputError as exc:
         error = "; ".join(str(p) for p in exc.problems)
         return failure_row(task, error), {record: gzip_json({"source": task.source, "error": error})}
@@ -104,6 +105,6 @@ def run_task(task: Task, text: str | None, read_error: str | None, keep_runs: bo
     full = None
     if document is not None and (keep_runs or outcome.collision):
         full = f"{RUNS_DIR}/{task.name}.run.json.gz"
-        files[full] = gzip_json(document(run_scenario(scenario)))
+        files[full] = gzip_json(document(run if run is not None else run_scenario(scenario)))
     return ({"source": task.source, "path": task.path, "sha256": task.sha256, **outcome.row, "compact_run": compact,
              "full_run": full, "failure_record": None}, files)
