@@ -64,6 +64,10 @@ class PlannerMemory:
     for none, unless the maneuver changes first."""
 
 
+TAIL_HORIZONS = 1.0
+"""How far the straight-line tail beyond the horizon reaches (``cost.measure_kernel``'s ``tail_s``), in horizons:
+the planner's whole look-ahead is (1 + this) horizons, which the passed-and-clear test of a slowed own ship covers."""
+
 SLOWED = 0.9
 """Below this fraction of its route speed the own ship has slowed down (the vessel models keep speed in a turn)."""
 
@@ -373,8 +377,8 @@ def _assess_kernel(own: tuple[float, float, float, float, float, float, float, f
     course_ref_rad, leg = guide_kernel(legs, lookahead_m, acceptance_m, own_north_m, own_east_m, leg)
     # passed and clear: below SLOWED of the route speed, the straight-line track of the own ship from here on the
     # autopilot's course at U_ref must not bring the target inside d_safe,i within the planner's whole look-ahead,
-    # the horizon and the straight-line tail beyond it (``cost.measure_kernel``'s tail_s = horizon_s; the return
-    # test of the prediction, item 10 of docs/planner.md): a slower vessel ahead whose range opens only because the
+    # the horizon and the straight-line tail beyond it (``TAIL_HORIZONS``; the return test of the prediction, item
+    # 10 of docs/planner.md): a slower vessel ahead whose range opens only because the
     # own ship has slowed is not passed (Rule 13(d): "finally past and clear"); it stays in play
     slowed = not own_speed_mps >= SLOWED * route_speed_mps
     back_vn_mps, back_ve_mps = route_speed_mps * np.cos(course_ref_rad), route_speed_mps * np.sin(course_ref_rad)
@@ -384,7 +388,7 @@ def _assess_kernel(own: tuple[float, float, float, float, float, float, float, f
             wn, we = values[VN, i] - back_vn_mps, values[VE, i] - back_ve_mps
             pn, pe = north_m[i] - own_north_m, east_m[i] - own_east_m
             w2 = wn * wn + we * we
-            t = min(max(-(pn * wn + pe * we) / max(w2, 1e-12), 0.0), 2.0 * horizon_s)
+            t = min(max(-(pn * wn + pe * we) / max(w2, 1e-12), 0.0), (1.0 + TAIL_HORIZONS) * horizon_s)
             clear = np.hypot(pn + wn * t, pe + we * t) > values[SAFE, i]
         flags[PASSED_CLEAR, i] = flags[PASSED, i] and clear
         was_in_play = memory[WAS_IN_PLAY, i] != 0
@@ -694,9 +698,9 @@ def _plan_kernel(own: tuple[float, float, float, float, float, float, float, flo
         if not columns.any():
             continue
         measure_kernel(nodes, basis, first, step_s, time_s, targets[0], targets[1], vn, ve, course_rad,
-                       own_course_rad, safe, everyone, k_coll, p_exponent, q_exponent, route_speed_mps, horizon_s,
-                       situation, values[RELATIVE_BEARING], values[ASPECT], assessed, stage, contact,
-                       course_offsets_rad, maneuvering, band, columns, detect, measured, side, ahead, rules)
+                       own_course_rad, safe, everyone, k_coll, p_exponent, q_exponent, route_speed_mps,
+                       TAIL_HORIZONS * horizon_s, situation, values[RELATIVE_BEARING], values[ASPECT], assessed, stage,
+                       contact, course_offsets_rad, maneuvering, band, columns, detect, measured, side, ahead, rules)
         if detect:
             again, more = _answering(measured, assessed, flags[HELD_IN_PLAY])
             if again:
