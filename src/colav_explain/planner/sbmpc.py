@@ -253,8 +253,19 @@ def _memory_rows(memory: PlannerMemory, ids: tuple[str, ...]) -> NDArray[np.int6
     """The planner memory per target, as the (4, n) read-only rows ``HELD_SITUATION`` … ``WAS_IN_PLAY``."""
     if not (memory.situations or memory.stand_on or memory.passed or memory.in_play):
         return _no_memory(len(ids))
-    situations, stages = dict(memory.situations), dict(memory.stand_on)
-    passed, in_play = set(memory.passed), set(memory.in_play)
+    return _held_rows(memory.situations, memory.stand_on, memory.passed, memory.in_play, ids)
+
+
+@lru_cache(maxsize=256)
+def _held_rows(held: tuple[tuple[str, int], ...], held_stages: tuple[tuple[str, int], ...], was_passed: tuple[str, ...],
+               was_in_play: tuple[str, ...], ids: tuple[str, ...]) -> NDArray[np.int64]:
+    """:func:`_memory_rows` of a memory with these four fields, read-only.
+
+    Cached: a pure function of the tuples, which stay the same from plan to plan while an encounter lasts, and which
+    hash in ~1 µs where building the rows took ~13 µs (2 targets).
+    """
+    situations, stages = dict(held), dict(held_stages)
+    passed, in_play = set(was_passed), set(was_in_play)
     return readonly(np.array([[situations.get(tid, -1) for tid in ids], [stages.get(tid, 0) for tid in ids],
                               [tid in passed for tid in ids], [tid in in_play for tid in ids]],
                              dtype=np.int64).reshape(4, len(ids)), np.int64)
