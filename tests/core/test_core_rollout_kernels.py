@@ -169,8 +169,10 @@ def test_leg_switching_by_test_then_switch_is_the_guide_kernels(north, east, leg
     assert course == los_kernel(legs, lookahead, north, east, expected)
 
 
-def _released_by_definition(north, east, vn, ve, back_vn, back_ve, targets):
-    """Every target passed and clear (range opening, outside d_safe), and resuming keeps the CPA outside d_safe."""
+def _released_by_definition(north, east, vn, ve, back_vn, back_ve, on_route, route_vn, route_ve, targets):
+    """Every target passed and clear (range opening, outside d_safe), resuming keeps the CPA outside d_safe, and so
+    does sailing the route itself: from ``on_route`` (the ship's foot on the leg) at (route_vn, route_ve), now and at
+    the CPA."""
     for tn, te, tvn, tve, safe in targets:
         pn, pe = tn - north, te - east
         if not (pn * (tvn - vn) + pe * (tve - ve) > 0.0 and pn * pn + pe * pe > safe * safe):
@@ -181,6 +183,12 @@ def _released_by_definition(north, east, vn, ve, back_vn, back_ve, targets):
             tc = closing / (wn * wn + we * we)
             if (pn + wn * tc) ** 2 + (pe + we * tc) ** 2 <= safe * safe:
                 return False
+        rn, re = tn - on_route[0], te - on_route[1]
+        un, ue = tvn - route_vn, tve - route_ve
+        closing = -(rn * un + re * ue)
+        tc = closing / (un * un + ue * ue) if closing > 0.0 and un * un + ue * ue > 0.0 else 0.0
+        if (rn + un * tc) ** 2 + (re + ue * tc) ** 2 <= safe * safe:
+            return False
     return True
 
 
@@ -189,24 +197,52 @@ target = st.tuples(st.floats(-2000.0, 2000.0), st.floats(-2000.0, 2000.0), st.fl
 
 
 @settings(max_examples=400, deadline=None)
-@given(north=st.floats(-500.0, 500.0), east=st.floats(-500.0, 500.0), vn=st.floats(-8.0, 8.0),
-       ve=st.floats(-8.0, 8.0), cross=st.floats(-800.0, 800.0), targets=st.lists(target, min_size=1, max_size=6))
-def test_the_release_test_answers_the_definition_from_any_first_target(north, east, vn, ve, cross, targets):
+@given(north=st.floats(-1000.0, 1000.0), east=st.floats(-1000.0, 1000.0), vn=st.floats(-8.0, 8.0),
+       ve=st.floats(-8.0, 8.0), targets=st.lists(target, min_size=1, max_size=6))
+def test_the_release_test_answers_the_definition_from_any_first_target(north, east, vn, ve, targets):
     # _holding tries the targets from the one that held the offset last; the answer (released or not) is the
     # definition's whatever the first, and a target it names does hold the offset on its own
     # the direction to resume along is the LOS direction from the cross-track error (tested above against the C
-    # library); what is checked here is the release logic
+    # library); what is checked here is the release logic; the ship's foot on the leg is its along-track distance
+    # along the leg's direction from the leg's start (the origin), the kernel's the position less the cross-track
+    # error along the leg's normal
     route = RouteGeometry.from_waypoints(((0.0, 0.0), (3000.0, 1000.0)), 7.0, 300.0, 150.0)
     legs, lookahead, _ = route.kernel_args()
+    angle = math.atan2(1000.0, 3000.0)
+    along = north * math.cos(angle) + east * math.sin(angle)
+    on_route = (along * math.cos(angle), along * math.sin(angle))
+    cross = -north * math.sin(angle) + east * math.cos(angle)
     back_cos, back_sin = los_direction_from_cross(legs, lookahead, 0, cross)
+    resume = (7.0 * back_cos, 7.0 * back_sin, on_route, 7.0 * math.cos(angle), 7.0 * math.sin(angle))
     tn, te, tvn, tve, safe = (np.array(column, dtype=np.float64) for column in zip(*targets, strict=True))
-    expected = _released_by_definition(north, east, vn, ve, 7.0 * back_cos, 7.0 * back_sin, targets)
+    expected = _released_by_definition(north, east, vn, ve, *resume, targets)
     for first in range(len(targets)):
         held_by = _holding(north, east, vn, ve, legs, lookahead, 0, cross, 7.0, tn, te, tvn, tve, safe * safe, first)
         assert (held_by < 0) == expected
         if held_by >= 0:
-            assert not _released_by_definition(north, east, vn, ve, 7.0 * back_cos, 7.0 * back_sin,
-                                               [targets[held_by]])
+            assert not _released_by_definition(north, east, vn, ve, *resume, [targets[held_by]])
+
+
+def test_an_overtaker_abeam_is_not_released_onto_the_route_ahead_of_the_overtaken_vessel():
+    # the own ship, 1 000 m to port of its route at 9 m/s parallel to it, has drawn 100 m ahead of the 6 m/s vessel it
+    # overtakes on the route: the range opens, and the LOS line back to the route at 7 m/s (at 73° to it) would
+    # cross the vessel's track well ahead of it (CPA 426 m, outside d_safe = 200 m); but the return flattens onto
+    # the route, and sailing the route from the ship's foot on it runs 100 m ahead of the vessel's bow: the vessel
+    # holds the offset until that foot is d_safe ahead of it (250 m ahead: released)
+    route = RouteGeometry.from_waypoints(((0.0, 0.0), (5000.0, 0.0)), 7.0, 300.0, 150.0)
+    legs, lookahead, _ = route.kernel_args()
+    tvn, tve, safe2 = np.array([6.0]), np.array([0.0]), np.array([200.0 ** 2])
+    back_cos, back_sin = los_direction_from_cross(legs, lookahead, 0, -1000.0)
+    for ahead_m, held in ((100.0, 0), (250.0, -1)):
+        tn, te = np.array([1000.0 - ahead_m]), np.array([0.0])
+        vessel = [(tn[0], 0.0, 6.0, 0.0, 200.0)]
+        # passed and clear, and the LOS line clear: the same route check made from the ship's own position (1 000 m
+        # off the vessel's track) releases; from its foot on the route only the farther vessel is clear
+        assert _released_by_definition(1000.0, -1000.0, 9.0, 0.0, 7.0 * back_cos, 7.0 * back_sin, (1000.0, -1000.0),
+                                       7.0, 0.0, vessel)
+        assert _released_by_definition(1000.0, -1000.0, 9.0, 0.0, 7.0 * back_cos, 7.0 * back_sin, (1000.0, 0.0), 7.0,
+                                       0.0, vessel) == (held < 0)
+        assert _holding(1000.0, -1000.0, 9.0, 0.0, legs, lookahead, 0, -1000.0, 7.0, tn, te, tvn, tve, safe2, 0) == held
 
 
 def _stepped_nodes(route, model, course_rad, offset, factor, params):

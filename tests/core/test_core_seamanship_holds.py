@@ -150,15 +150,20 @@ def test_a_slower_vessel_ahead_met_beyond_the_horizon_at_route_speed_is_not_pass
 
 def test_overtaking_after_slowing_for_a_big_ship_ahead_makes_no_quick_changes(scenario_of):
     # gen-overtaking-telemetron-s2027-003 turned about: a 196 m ship 1 km ahead at 5.6 m/s, the own ship at 8.6 m/s
-    # halves its speed. Before change 23 TS1 counted as passed at 260 s (its entry at route speed just beyond
-    # the 300 s Rule 7 window), the own ship resumed its speed and turned 45° to port 10 s later
+    # halved its speed. Before change 23 TS1 counted as passed at 260 s (its entry at route speed just beyond
+    # the 300 s Rule 7 window), the own ship resumed its speed and turned 45° to port 10 s later. Since change 24
+    # (the return to the route held until the route itself is clear of TS1) it overtakes with an alteration to
+    # starboard at full speed instead, and returns once TS1 is abaft the beam
     run = run_scenario(scenario_of((0.0, 0.0, 0.0, 8.6), [("TS1", 1008.0, -109.0, 3.55, 5.58)],
                                    target_length_m=195.6, duration_s=640.0))
     f = run_figures(run)
     assert f.quick_changes == 0
     (ts1,) = f.targets
     assert ts1.clearance_m >= ts1.required_m
-    assert all("TS1" in p.memory_out.in_play for p in run.plans)  # never released while still ahead
+    # never released while still ahead: TS1 leaves play only abaft the own ship's beam
+    ahead = [p for p in run.plans if abs(float(p.encounter.relative_bearing_rad[0])) < math.pi / 2]
+    assert len(ahead) > len(run.plans) // 2
+    assert all("TS1" in p.memory_out.in_play for p in ahead)
 
 
 def test_a_speed_reduction_is_not_released_while_a_vessel_is_stood_on_for(scenario_of):
@@ -192,3 +197,26 @@ def test_a_speed_reduction_is_not_released_while_a_vessel_is_stood_on_for(scenar
     alone = plan(at_route_speed(scenario_of(HALF, [PASSED_CROSSER])), replace(memory, in_play=("TS1",)), PARAMS)
     assert alone.memory_out.passed == ("TS1",) and not alone.active
     assert (alone.chosen_course_offset_rad, alone.chosen_speed_factor) == (0.0, 1.0)
+
+
+def test_a_slowed_ship_off_its_route_has_not_passed_a_vessel_it_would_overtake_back_on_the_route(scenario_of):
+    # change 24: the own ship, slowed to half speed 600 m to port of its route, lets a 5 m/s vessel on the route
+    # draw ahead (the range opens). Resuming at U_ref on the LOS course (63° across the route) passes well clear of it
+    # within the look-ahead (2 T), but LOS flattens the return onto the route, and the route from the ship's foot on
+    # it runs into the vessel from astern at 3 m/s: not finally past and clear (Rule 13(d)), it stays in play
+    def planned(ahead_m: float) -> object:
+        scenario = scenario_of((0.0, -600.0, 0.0, U / 2.0), [("TS1", ahead_m, 0.0, 0.0, 5.0)],
+                               waypoints_m=((-1000.0, 0.0), (20_000.0, 0.0)), duration_s=600.0)
+        return plan(at_route_speed(scenario), PlannerMemory(0.0, 0.5, in_play=("TS1",), changed_at_s=-100.0), PARAMS)
+
+    p = planned(800.0)
+    assert float(p.encounter.tcpa_s[0]) == 0.0 and p.encounter.range_m[0] > p.safe_distance_m[0]  # range opening
+    # the straight line at U_ref on the autopilot's course, the older test, is clear over the whole look-ahead
+    t = np.linspace(0.0, 2.0 * PARAMS.horizon_s, 2001)
+    gap_n = 800.0 + 5.0 * t - U * math.cos(p.course_ref_rad) * t
+    gap_e = 600.0 - U * math.sin(p.course_ref_rad) * t
+    assert math.degrees(p.course_ref_rad) > 45.0 and np.hypot(gap_n, gap_e).min() > 2.0 * p.safe_distance_m[0]
+    assert "TS1" in p.memory_out.in_play and p.memory_out.passed == ()
+    # far enough ahead that sailing the route at U_ref does not catch it within 2 T: passed and clear
+    far = planned(800.0 + 3.0 * 2.0 * PARAMS.horizon_s + 2.0 * float(p.safe_distance_m[0]))
+    assert far.memory_out.passed == ("TS1",) and "TS1" not in far.memory_out.in_play

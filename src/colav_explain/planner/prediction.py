@@ -3,12 +3,13 @@
 Each candidate (χ_ca, P) is simulated with the simulator's own vessel model and RK4 step at
 ``prediction_step_s``, the course command being χ_LOS(x) + χ_ca and the speed command P·U_ref. The
 offset is held until every relevant target is passed and clear along that candidate's own prediction: the
-range opening and outside d_safe,i, and resuming the autopilot's course χ_LOS at U_ref would not bring it back
-inside d_safe,i (straight-line CPA); from then on the commands return to the autopilot's (χ_ca = 0, P = 1)
-and LOS brings the track back onto the route (Hagen et al. 2022). The second condition matters when
-overtaking: alongside a slightly slower vessel the range opens while it is still ahead, and returning then
-crossed its bow. Positions are sampled on the cost grid
-(``sample_step_s``) by cubic Hermite interpolation between the integration nodes, which uses each node's
+range opening and outside d_safe,i, and neither resuming the autopilot's course χ_LOS at U_ref nor sailing the route
+itself at U_ref from the ship's foot on its leg would bring it back inside d_safe,i (straight-line CPAs); from then
+on the commands return to the autopilot's (χ_ca = 0, P = 1) and LOS brings the track back onto the route (Hagen et
+al. 2022). The last two conditions matter when overtaking: alongside a slightly slower vessel the range opens while
+it is still ahead, and returning then crossed its bow; and LOS flattens the return onto the route, which an
+overtaken vessel sails, so a steep LOS line clear of it was no proof that the return was. Positions are sampled on
+the cost grid (``sample_step_s``) by cubic Hermite interpolation between the integration nodes, which uses each node's
 position and velocity; the prediction keeps the nodes and makes the samples only when they are read
 (:class:`OwnPrediction`): the planner's CPA kernel (``planner.cpa``) evaluates the few it needs itself.
 The rollout is one compiled kernel (numba) advancing the candidates in lock-step (:func:`rollout_kernel`); it calls the
@@ -136,8 +137,10 @@ def _holding(north_m: float, east_m: float, vn_mps: float, ve_mps: float, legs: 
     """A target that still holds the offset at this node, or −1 if the offset may be released.
 
     A target holds it unless it is passed and clear of a ship here at (vn, ve) and resuming the route (U_ref along
-    the LOS direction, from the cross-track error on ``leg``) keeps the straight-line CPA outside d_safe,i
-    (``safe2_m2`` its square). The targets are the answered ones at their positions at this node's time; they are
+    the LOS direction, from the cross-track error ``cross_m`` on ``leg``) keeps the straight-line CPA outside
+    d_safe,i (``safe2_m2`` its square), and so does the route itself: U_ref along the leg from the ship's foot on it
+    (its position less the cross-track error along the leg's normal), the distance now or at that line's CPA. The
+    targets are the answered ones at their positions at this node's time; they are
     tried from ``first`` on (the one that held the offset at the node before is likely to hold it still), and the
     LOS direction is computed only when a target is passed and clear: the answer is the same in any order.
     """
@@ -160,7 +163,28 @@ def _holding(north_m: float, east_m: float, vn_mps: float, ve_mps: float, legs: 
             tc = closing / w2
             if (pn + wn * tc) ** 2 + (pe + we * tc) ** 2 <= safe2_m2[i]:
                 return i
+        if on_route_distance2(north_m, east_m, legs, leg, cross_m, speed_ref_mps, targets_north_m[i],
+                              targets_east_m[i], targets_vn_mps[i], targets_ve_mps[i], np.inf) <= safe2_m2[i]:
+            return i
     return -1
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def on_route_distance2(north_m: float, east_m: float, legs: Array, leg: int, cross_m: float, speed_ref_mps: float,
+                       target_north_m: float, target_east_m: float, target_vn_mps: float, target_ve_mps: float,
+                       limit_s: float) -> float:
+    """Least squared distance (m²) of a straight-line target from a ship sailing its route, within ``limit_s``.
+
+    The ship sails ``leg`` at U_ref (``speed_ref_mps``) from its foot on the leg: its position (``north_m``,
+    ``east_m``) less the cross-track error ``cross_m`` along the leg's normal. LOS flattens a return onto the
+    route, so this is where a ship released from its offsets ends up, whatever line LOS starts it on.
+    """
+    ca, sa = legs[leg, COS], legs[leg, SIN]
+    rn, re = target_north_m - (north_m + cross_m * sa), target_east_m - (east_m - cross_m * ca)
+    un, ue = target_vn_mps - speed_ref_mps * ca, target_ve_mps - speed_ref_mps * sa
+    closing, u2 = -(rn * un + re * ue), un * un + ue * ue
+    tc = min(closing / u2, limit_s) if closing > 0.0 and u2 > 0.0 else 0.0
+    return (rn + un * tc) ** 2 + (re + ue * tc) ** 2
 
 
 @lru_cache(maxsize=16)

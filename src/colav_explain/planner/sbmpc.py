@@ -26,8 +26,15 @@ from colav_explain.planner.cost import Measures, measure_kernel
 from colav_explain.planner.cpa import ASPECT_RAD, CPA_M, HAZARD, HAZARD_TIME_S, TAIL_HAZARD, TAIL_TIME_S
 from colav_explain.planner.encounter import Encounter
 from colav_explain.planner.params import SbmpcParams
-from colav_explain.planner.prediction import OwnPrediction, predict_targets, prediction, rollout_kernel, sampling
-from colav_explain.sim.guidance import guide_kernel
+from colav_explain.planner.prediction import (
+    OwnPrediction,
+    on_route_distance2,
+    predict_targets,
+    prediction,
+    rollout_kernel,
+    sampling,
+)
+from colav_explain.sim.guidance import guide_kernel, leg_kernel
 from colav_explain.sim.state import Observation, kernel_array, readonly
 from colav_explain.sim.vessels import model_constants
 
@@ -393,14 +400,19 @@ def _assess_kernel(own: tuple[float, float, float, float, float, float, float, f
     # own ship has slowed is not passed (Rule 13(d): "finally past and clear"); it stays in play
     slowed = not own_speed_mps >= SLOWED * route_speed_mps
     back_vn_mps, back_ve_mps = route_speed_mps * np.cos(course_ref_rad), route_speed_mps * np.sin(course_ref_rad)
+    look_s = (1.0 + TAIL_HORIZONS) * horizon_s
+    cross_m = leg_kernel(legs, leg, own_north_m, own_east_m)[1]
     for i in range(n):
         clear = True
         if slowed and flags[PASSED, i]:
             wn, we = values[VN, i] - back_vn_mps, values[VE, i] - back_ve_mps
             pn, pe = north_m[i] - own_north_m, east_m[i] - own_east_m
             w2 = wn * wn + we * we
-            t = min(max(-(pn * wn + pe * we) / max(w2, 1e-12), 0.0), (1.0 + TAIL_HORIZONS) * horizon_s)
-            clear = np.hypot(pn + wn * t, pe + we * t) > values[SAFE, i]
+            t = min(max(-(pn * wn + pe * we) / max(w2, 1e-12), 0.0), look_s)
+            # and the route itself from the ship's foot on it, where LOS flattens the return (change 24)
+            clear = np.hypot(pn + wn * t, pe + we * t) > values[SAFE, i] and on_route_distance2(
+                own_north_m, own_east_m, legs, leg, cross_m, route_speed_mps, north_m[i], east_m[i], values[VN, i],
+                values[VE, i], look_s) > values[SAFE, i] ** 2
         flags[PASSED_CLEAR, i] = flags[PASSED, i] and clear
         was_in_play = memory[WAS_IN_PLAY, i] != 0
         flags[HELD_IN_PLAY, i] = flags[HELD_IN_PLAY, i] or (was_in_play and flags[PASSED, i] and not clear)
