@@ -12,17 +12,37 @@ features with ``-prefer-256-bit`` added, set only where the host has ``avx512f``
 ``NUMBA_CPU_FEATURES`` nor ``NUMBA_CPU_NAME`` is set already (a user's setting stays). Processes started from this
 one inherit it, and they run on the same host. The features are part of the key of numba's on-disk cache, so
 kernels cached with other features are compiled again, never reused.
+
+Numba invalidates a cached kernel only when its own source file changes, not when a kernel it calls from another
+file does (``sbmpc._plan_kernel`` holds the code of ``prediction.rollout_kernel`` and ``cpa.cpa_and_hazard``): after a
+``git pull`` that changed only ``prediction.py``, the planner would silently run the old rollout. So this module also
+sets ``NUMBA_CACHE_DIR`` (unless the user set it) to a directory named by a digest of the source of every module of
+the package that defines kernels (:func:`kernel_digest`): a change to any of them starts an empty cache, which the
+next plan fills (a few minutes on a 2-core machine), and no kernel is ever loaded against other sources than its
+callees'. The directory is ``__pycache__/numba-<digest>`` in the package (or, where that is not writable, under the
+user's cache directory); the directories of other digests there are removed once unused for an hour.
 """
 
 from __future__ import annotations
 
+import contextlib
+import hashlib
 import os
+import shutil
+import time
+from pathlib import Path
 
 import llvmlite.binding as llvm
 from numba import njit
 from numba.core import config
 
-__all__ = ["njit", "wide_vector_features"]
+__all__ = ["kernel_cache_dir", "kernel_digest", "njit", "wide_vector_features"]
+
+PACKAGE_DIR = Path(__file__).resolve().parent
+"""The ``colav_explain`` package directory."""
+STALE_AFTER_S = 3600.0
+"""A cache directory of another digest is removed once it is this old (s): a process still running older sources may
+use it meanwhile."""
 
 
 def wide_vector_features() -> str | None:
@@ -36,14 +56,59 @@ def wide_vector_features() -> str | None:
     return features.flatten() + ",-prefer-256-bit" if features.get("avx512f", False) else None
 
 
-def _configure() -> None:
-    """Set ``NUMBA_CPU_FEATURES`` to :func:`wide_vector_features` unless the user chose the target."""
-    if "NUMBA_CPU_FEATURES" in os.environ or "NUMBA_CPU_NAME" in os.environ:
+def kernel_digest(package_dir: Path = PACKAGE_DIR) -> str:
+    """16 hex digits of SHA-256 over the path and source of every module under ``package_dir`` that uses ``njit``."""
+    digest = hashlib.sha256()
+    for path in sorted(package_dir.rglob("*.py")):
+        source = path.read_bytes()
+        if b"njit" in source:
+            digest.update(path.relative_to(package_dir).as_posix().encode() + b"\0" + source + b"\0")
+    return digest.hexdigest()[:16]
+
+
+def kernel_cache_dir(package_dir: Path = PACKAGE_DIR, digest: str | None = None) -> Path:
+    """The numba cache directory for these kernel sources (module docstring); not created here."""
+    if os.access(package_dir, os.W_OK):
+        base = package_dir / "__pycache__"
+    else:
+        base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "colav-explain"
+    return base / f"numba-{digest or kernel_digest(package_dir)}"
+
+
+def _remove_stale(current: Path) -> None:
+    """Remove the cache directories of other digests beside ``current`` unused for :data:`STALE_AFTER_S`.
+
+    A process marks its own directory as used (its time stamp) when it starts.
+    """
+    if not current.parent.is_dir():
         return
-    features = wide_vector_features()
-    if features is not None:
-        os.environ["NUMBA_CPU_FEATURES"] = features
-        config.reload_config()  # numba may have been imported before: it reads the setting now
+    now = time.time()
+    if current.is_dir():
+        with contextlib.suppress(OSError):  # a directory this user may read but not write: not ours to mark
+            os.utime(current)
+    for other in current.parent.glob("numba-*"):
+        try:
+            if other != current and now - other.stat().st_mtime > STALE_AFTER_S:
+                shutil.rmtree(other, ignore_errors=True)
+        except OSError:  # removed meanwhile by another process
+            continue
+
+
+def _configure() -> None:
+    """Set ``NUMBA_CPU_FEATURES`` (:func:`wide_vector_features`) and ``NUMBA_CACHE_DIR`` unless the user did."""
+    changed = False
+    if "NUMBA_CPU_FEATURES" not in os.environ and "NUMBA_CPU_NAME" not in os.environ:
+        features = wide_vector_features()
+        if features is not None:
+            os.environ["NUMBA_CPU_FEATURES"] = features
+            changed = True
+    if "NUMBA_CACHE_DIR" not in os.environ:
+        cache_dir = kernel_cache_dir()
+        _remove_stale(cache_dir)
+        os.environ["NUMBA_CACHE_DIR"] = str(cache_dir)
+        changed = True
+    if changed:
+        config.reload_config()  # numba may have been imported before: it reads the settings now
 
 
 _configure()
