@@ -1,6 +1,6 @@
-"""Seamanship changes 19-21 and 23 (docs/planner.md): "switching sides" only with the overtaker close, every target in
-play holds the maneuver, a vessel ahead is not passed because the own ship has stopped or slowed, and a speed
-reduction is not released while a vessel is stood on for at 17(a)(i)."""
+"""Seamanship changes 19-21, 23 and 24 (docs/planner.md): "switching sides" only with the overtaker close, every target
+in play holds the maneuver, a vessel ahead is not passed because the own ship has stopped or slowed (nor while the
+route it returns to runs into it), and a speed reduction is not released while a vessel is stood on for at 17(a)(i)."""
 
 from __future__ import annotations
 
