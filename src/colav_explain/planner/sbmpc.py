@@ -393,11 +393,12 @@ def _assess_kernel(own: tuple[float, float, float, float, float, float, float, f
     for i in range(n):
         codes[COST_STAGE, i] = enc.STAND_ON_NONE if acting and codes[STAGE, i] == enc.STAND_ON_KEEP else codes[STAGE, i]
     course_ref_rad, leg = guide_kernel(legs, lookahead_m, acceptance_m, own_north_m, own_east_m, leg)
-    # passed and clear: below SLOWED of the route speed, the straight-line track of the own ship from here on the
-    # autopilot's course at U_ref must not bring the target inside d_safe,i within the planner's whole look-ahead,
-    # the horizon and the straight-line tail beyond it (``TAIL_HORIZONS``; the return test of the prediction, item
-    # 10 of docs/planner.md): a slower vessel ahead whose range opens only because the
-    # own ship has slowed is not passed (Rule 13(d): "finally past and clear"); it stays in play
+    # passed and clear: below SLOWED of the route speed, resuming the route at U_ref must not bring the target inside
+    # d_safe,i within the planner's whole look-ahead, the horizon and the straight-line tail beyond it
+    # (``TAIL_HORIZONS``): neither the straight line from here on the autopilot's course (the return test of the
+    # prediction, item 10 of docs/planner.md) nor the route itself from the ship's foot on it, where LOS flattens the
+    # return (change 24). A vessel ahead whose range opens only because the own ship has slowed is not passed (Rule
+    # 13(d): "finally past and clear"); it stays in play
     slowed = not own_speed_mps >= SLOWED * route_speed_mps
     back_vn_mps, back_ve_mps = route_speed_mps * np.cos(course_ref_rad), route_speed_mps * np.sin(course_ref_rad)
     look_s = (1.0 + TAIL_HORIZONS) * horizon_s
@@ -409,7 +410,6 @@ def _assess_kernel(own: tuple[float, float, float, float, float, float, float, f
             pn, pe = north_m[i] - own_north_m, east_m[i] - own_east_m
             w2 = wn * wn + we * we
             t = min(max(-(pn * wn + pe * we) / max(w2, 1e-12), 0.0), look_s)
-            # and the route itself from the ship's foot on it, where LOS flattens the return (change 24)
             clear = np.hypot(pn + wn * t, pe + we * t) > values[SAFE, i] and on_route_distance2(
                 own_north_m, own_east_m, legs, leg, cross_m, route_speed_mps, north_m[i], east_m[i], values[VN, i],
                 values[VE, i], look_s) > values[SAFE, i] ** 2
