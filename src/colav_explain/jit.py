@@ -21,6 +21,14 @@ the package that defines kernels (:func:`kernel_digest`): a change to any of the
 next plan fills (a few minutes on a 2-core machine), and no kernel is ever loaded against other sources than its
 callees'. The directory is ``__pycache__/numba-<digest>`` in the package (or, where that is not writable, under the
 user's cache directory); the directories of other digests there are removed once unused for an hour.
+
+Loading a cached kernel needs none of numba's compiler set-up. numba 0.68 nevertheless refreshes its whole typing and
+target context before it looks a kernel up in the cache (``FunctionCache.load_overload``): it imports some 40
+implementation modules and installs their ~2 000 registrations, 0.2-0.4 s of every fresh process's first plan. This
+module's :func:`njit` gives each kernel a cache (:class:`KernelCache`) that starts only numba's runtime (NRT, the
+allocator the loaded machine code calls) and loads. A kernel or signature not in the cache is compiled as before: the
+compiler refreshes the context itself (``numba.core.compiler.CompilerBase``), so every compile still sees every
+registration. The machine code loaded is the same either way.
 """
 
 from __future__ import annotations
@@ -31,12 +39,15 @@ import os
 import shutil
 import time
 from pathlib import Path
+from typing import Any
 
 import llvmlite.binding as llvm
-from numba import njit
+import numba
 from numba.core import config
+from numba.core.caching import FunctionCache
+from numba.core.runtime import rtsys
 
-__all__ = ["kernel_cache_dir", "kernel_digest", "njit", "wide_vector_features"]
+__all__ = ["KernelCache", "kernel_cache_dir", "kernel_digest", "njit", "wide_vector_features"]
 
 PACKAGE_DIR = Path(__file__).resolve().parent
 """The ``colav_explain`` package directory."""
@@ -92,6 +103,36 @@ def _remove_stale(current: Path) -> None:
                 shutil.rmtree(other, ignore_errors=True)
         except OSError:  # removed meanwhile by another process
             continue
+
+
+class KernelCache(FunctionCache):
+    """numba's on-disk cache of one kernel, loading without refreshing the compiler's context first (module docstring).
+
+    ``numba.core.caching.FunctionCache.load_overload`` with its ``target_context.refresh()`` replaced by the one part
+    of it that loaded code needs, the runtime's initialisation (idempotent); the rest is numba's own.
+    """
+
+    def load_overload(self, sig: Any, target_context: Any) -> Any:
+        """The cached compile result of ``sig``, or None (then numba compiles it, refreshing the context)."""
+        rtsys.initialize(target_context)
+        with self._guard_against_spurious_io_errors():
+            return self._load_overload(sig, target_context)
+
+
+def _with_kernel_cache(kernel: Any) -> Any:
+    """``kernel`` with its numba cache made a :class:`KernelCache`.
+
+    A kernel without a cache, or a plain function (numba's pure-Python mode, ``NUMBA_DISABLE_JIT``), is left as it is.
+    """
+    if type(getattr(kernel, "_cache", None)) is FunctionCache:
+        kernel._cache.__class__ = KernelCache
+    return kernel
+
+
+def njit(*args: Any, **options: Any) -> Any:
+    """``numba.njit`` with the same arguments; a cached kernel loads through :class:`KernelCache`."""
+    made = numba.njit(*args, **options)
+    return _with_kernel_cache(made) if args and callable(args[0]) else (lambda func: _with_kernel_cache(made(func)))
 
 
 def _configure() -> None:

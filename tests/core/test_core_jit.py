@@ -1,5 +1,5 @@
 """colav_explain.jit: 512-bit vectors asked for exactly where the host has AVX-512, a kernel cache per kernel source,
-and a user's settings kept."""
+cached kernels loaded without numba's compiler set-up, and a user's settings kept."""
 
 from __future__ import annotations
 
@@ -139,3 +139,67 @@ def test_a_fresh_process_caches_its_kernels_by_the_digest_unless_the_user_chose_
     done = subprocess.run([sys.executable, "-c", _CACHE_REPORT], env=env | {"NUMBA_CACHE_DIR": str(tmp_path)},
                           capture_output=True, text=True, check=True)
     assert json.loads(done.stdout)["env"] == json.loads(done.stdout)["config"] == str(tmp_path)
+
+
+_KERNELS = """
+import numpy as np
+from colav_explain.jit import njit
+
+@njit(cache=True)
+def cumulative(x):
+    out = np.empty_like(x)
+    total = 0.0
+    for j in range(x.shape[0]):
+        total += x[j]
+        out[j] = total
+    return out
+"""
+_LOADER = """
+import json, sys
+import numpy as np
+from numba.core.base import BaseContext
+refreshes = []
+refresh = BaseContext.refresh
+BaseContext.refresh = lambda self: refreshes.append(1) or refresh(self)
+sys.path.insert(0, sys.argv[1])
+import kernels
+from colav_explain.jit import KernelCache, njit
+first = kernels.cumulative(np.arange(5.0)).tolist()
+loaded = (sum(kernels.cumulative.stats.cache_hits.values()), len(refreshes))
+@njit
+def fresh(n):  # compiled in this process, after the load: numba's full set-up is still there for it
+    return np.cumsum(np.arange(n) * 0.5).sum()
+value = fresh(4)
+print(json.dumps({"first": first, "loaded": loaded, "refreshed_by_compile": len(refreshes) > loaded[1],
+                  "fresh": value, "cache": type(kernels.cumulative._cache).__name__,
+                  "uncached": type(fresh._cache).__name__}))
+"""
+
+
+def test_a_cached_kernel_loads_without_numbas_compiler_set_up_and_a_compile_after_it_has_it(tmp_path: Path) -> None:
+    # numba refreshes its whole typing and target context before every cache look-up (0.2-0.4 s of a first plan);
+    # the package's kernels load without it. The first process compiles and saves (refreshing, as every compile
+    # does), the second loads the same kernel from the cache with no refresh at all, and then compiles a new one,
+    # which gets the refresh and works
+    (tmp_path / "kernels.py").write_text(_KERNELS)
+    env = os.environ | {"NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+    seen = [json.loads(subprocess.run([sys.executable, "-c", _LOADER, str(tmp_path)], env=env, capture_output=True,
+                                      text=True, check=True).stdout) for _ in range(2)]
+    for process in seen:
+        assert process["first"] == [0.0, 1.0, 3.0, 6.0, 10.0]
+        assert process["fresh"] == 0.5 * (0 + 1 + 3 + 6)
+        assert process["cache"] == "KernelCache" and process["uncached"] == "NullCache"
+        assert process["refreshed_by_compile"]
+    assert seen[0]["loaded"][0] == 0 and seen[0]["loaded"][1] >= 1  # compiled: the compiler refreshed the context
+    assert seen[1]["loaded"] == [1, 0]  # loaded from the cache, no refresh
+
+
+def test_njit_keeps_numbas_forms_and_leaves_a_pure_python_function_as_it_is() -> None:
+    def double(x: float) -> float:
+        return 2.0 * x
+
+    bare, called, cached = jit.njit(double), jit.njit()(double), jit.njit(cache=True)(double)
+    assert bare(1.5) == called(1.5) == cached(1.5) == 3.0
+    assert type(bare._cache).__name__ == type(called._cache).__name__ == "NullCache"
+    assert type(cached._cache) is jit.KernelCache
+    assert jit._with_kernel_cache(double) is double  # NUMBA_DISABLE_JIT: numba hands back the function itself
