@@ -37,9 +37,9 @@ def stand_on(observation_of):
 def manoeuvre_terms(offsets, factors, params=PARAMS, last_offset=0.0, last_factor=1.0):
     """The seven terms of these candidates with no target about (``cost.cost_terms`` over empty measures)."""
     offsets, factors = np.asarray(offsets, dtype=float), np.asarray(factors, dtype=float)
-    empty = np.zeros((len(offsets), 0))
-    dtypes = (float, float, np.int64, bool, np.int64, np.int64, float, float, float, float, float)
-    m = costs.Measures(*(empty.astype(t) for t in dtypes))
+    k = len(offsets)
+    m = costs.Measures(np.zeros((7, k, 0)), np.zeros((k, 0), np.int64), np.zeros((k, 0), bool), np.zeros((2, k, 0)),
+                       np.zeros((2, k, 0), np.int64))
     terms, _ = costs.cost_terms(m, np.zeros(0, dtype=np.int64), offsets, factors, params, last_offset, last_factor)
     return terms
 

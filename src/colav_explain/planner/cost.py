@@ -62,30 +62,67 @@ TRANSITIONS = ("none", "switching sides while overtaking", "port move in a starb
 
 @dataclass(frozen=True, slots=True, eq=False)
 class Measures:
-    """The quantities that give the costs meaning, per candidate (k) and target (i)."""
+    """The quantities that give the costs meaning, per candidate (k) and target (i).
 
-    cpa_m: Array
-    """(k, i) CPA distance along the candidate's prediction."""
-    tcpa_s: Array
-    """(k, i) time of that CPA after the planning time."""
+    Held as the planner's read-only blocks; each quantity is a (k, i) row of one of them (a view made on access,
+    so that a plan does not make eleven views that most plans never read).
+    """
+
+    values: Array
+    """(7, k, i) the CPA pass's values (rows ``cpa.CPA_M`` …, :func:`measure_kernel`)."""
     side_at_cpa: NDArray[np.int64]
     """(k, i) +1: target passes on own starboard side, −1: on own port side."""
     crosses_ahead: NDArray[np.bool_]
     """(k, i) own ship is ahead of the target's beam at CPA (passes ahead of its bow)."""
-    violation: NDArray[np.int64]
-    """(k, i) violation code (index into :data:`VIOLATIONS`), 0 when compliant or not relevant."""
-    transition: NDArray[np.int64]
-    """(k, i) transition code (index into :data:`TRANSITIONS`)."""
-    hazard: Array
-    """(k, i) max_t C R for the target (0 if not relevant)."""
-    hazard_time_s: Array
-    """(k, i) time of that maximum (nan if none)."""
-    tail_hazard: Array
-    """(k, i) C R at the CPA of the straight-line tail beyond the horizon (0 if none; ``planner.cpa``)."""
-    tail_hazard_time_s: Array
-    """(k, i) time of that CPA (nan if none)."""
-    aspect_at_cpa_rad: Array
-    """(k, i) own ship's bearing from the target's course at the CPA (the side of its track; transitions)."""
+    judged: Array
+    """(2, k, i) the hazards the costs count and their times (the planner's decision: the tails, Rule 17(a)(i))."""
+    codes: NDArray[np.int64]
+    """(2, k, i) the violation and transition codes judged with them."""
+
+    @property
+    def cpa_m(self) -> Array:
+        """(k, i) CPA distance along the candidate's prediction."""
+        return self.values[CPA_M]
+
+    @property
+    def tcpa_s(self) -> Array:
+        """(k, i) time of that CPA after the planning time."""
+        return self.values[TCPA_S]
+
+    @property
+    def violation(self) -> NDArray[np.int64]:
+        """(k, i) violation code (index into :data:`VIOLATIONS`), 0 when compliant or not relevant."""
+        return self.codes[0]
+
+    @property
+    def transition(self) -> NDArray[np.int64]:
+        """(k, i) transition code (index into :data:`TRANSITIONS`)."""
+        return self.codes[1]
+
+    @property
+    def hazard(self) -> Array:
+        """(k, i) max_t C R for the target (0 if not relevant)."""
+        return self.judged[0]
+
+    @property
+    def hazard_time_s(self) -> Array:
+        """(k, i) time of that maximum (nan if none)."""
+        return self.judged[1]
+
+    @property
+    def tail_hazard(self) -> Array:
+        """(k, i) C R at the CPA of the straight-line tail beyond the horizon (0 if none; ``planner.cpa``)."""
+        return self.values[TAIL_HAZARD]
+
+    @property
+    def tail_hazard_time_s(self) -> Array:
+        """(k, i) time of that CPA (nan if none)."""
+        return self.values[TAIL_TIME_S]
+
+    @property
+    def aspect_at_cpa_rad(self) -> Array:
+        """(k, i) own ship's bearing from the target's course at the CPA (the side of its track; transitions)."""
+        return self.values[ASPECT_RAD]
 
 
 def frozen(*arrays: NDArray) -> tuple[NDArray, ...]:
@@ -182,17 +219,14 @@ def measure_kernel(nodes: Array, basis: Array, first: NDArray[np.int64], step_s:
 
 def measures(blocks: tuple[Array, NDArray[np.int64], NDArray[np.bool_]], judged: Array,
              codes: NDArray[np.int64]) -> Measures:
-    """The filled blocks of :func:`measure_kernel`, made read-only, as :class:`Measures` (row views), judged.
+    """The filled blocks of :func:`measure_kernel`, made read-only, as :class:`Measures`, judged.
 
     ``blocks`` the (7, k, i) values (rows ``cpa.CPA_M`` …) and the (k, i) side and ahead blocks; ``judged`` (2, k, i)
     the hazards the costs count and their times, ``codes`` (2, k, i) the violation and transition codes judged anew
     (the planner's decision: the tails, Rule 17(a)(i)).
     """
-    values, side, ahead = frozen(*blocks)
-    return Measures(cpa_m=values[CPA_M], tcpa_s=values[TCPA_S], side_at_cpa=side, crosses_ahead=ahead,
-                    violation=codes[0], transition=codes[1], hazard=judged[0], hazard_time_s=judged[1],
-                    tail_hazard=values[TAIL_HAZARD], tail_hazard_time_s=values[TAIL_TIME_S],
-                    aspect_at_cpa_rad=values[ASPECT_RAD])
+    values, side, ahead, judged, codes = frozen(*blocks, judged, codes)
+    return Measures(values, side, ahead, judged, codes)
 
 
 @njit(cache=True)

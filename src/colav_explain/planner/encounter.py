@@ -41,21 +41,45 @@ STAND_ON_NONE, STAND_ON_KEEP, STAND_ON_MAY_ACT, STAND_ON_MUST_ACT = range(4)
 
 @dataclass(frozen=True, slots=True, eq=False)
 class Encounter:
-    """Per-target geometry and COLREG situation at the planning time (arrays of shape (n_targets,))."""
+    """Per-target geometry and COLREG situation at the planning time (read-only arrays of shape (n_targets,)).
+
+    The geometry is one (6, n_targets) block; each quantity is a row of it (a view made on access).
+    """
 
     situation: NDArray[np.int64]
     """Situation code, an index into :data:`SITUATIONS`."""
-    range_m: NDArray[np.float64]
-    bearing_rad: NDArray[np.float64]
-    """True bearing of the target from own ship."""
-    relative_bearing_rad: NDArray[np.float64]
-    """Bearing of the target relative to own course, positive to starboard."""
-    aspect_rad: NDArray[np.float64]
-    """Bearing of own ship relative to the target's course, positive to the target's starboard."""
-    cpa_m: NDArray[np.float64]
-    """Straight-line (current velocities) CPA distance."""
-    tcpa_s: NDArray[np.float64]
-    """Straight-line time to CPA (0 when the range is opening)."""
+    geometry: NDArray[np.float64]
+    """(6, n_targets) range (m), bearing, relative bearing, aspect (rad), straight-line CPA (m) and TCPA (s)."""
+
+    @property
+    def range_m(self) -> NDArray[np.float64]:
+        """Range of the target from own ship."""
+        return self.geometry[0]
+
+    @property
+    def bearing_rad(self) -> NDArray[np.float64]:
+        """True bearing of the target from own ship."""
+        return self.geometry[1]
+
+    @property
+    def relative_bearing_rad(self) -> NDArray[np.float64]:
+        """Bearing of the target relative to own course, positive to starboard."""
+        return self.geometry[2]
+
+    @property
+    def aspect_rad(self) -> NDArray[np.float64]:
+        """Bearing of own ship relative to the target's course, positive to the target's starboard."""
+        return self.geometry[3]
+
+    @property
+    def cpa_m(self) -> NDArray[np.float64]:
+        """Straight-line (current velocities) CPA distance."""
+        return self.geometry[4]
+
+    @property
+    def tcpa_s(self) -> NDArray[np.float64]:
+        """Straight-line time to CPA (0 when the range is opening)."""
+        return self.geometry[5]
 
 
 @njit(cache=True)
@@ -110,8 +134,7 @@ def classify(own_north_m: float, own_east_m: float, own_course_rad: float, own_s
                                            float(params.head_on_angle_rad), float(params.overtaking_angle_rad))
     situation.setflags(write=False)
     geometry.setflags(write=False)
-    rng, brg, rel, aspect, cpa, tcpa = geometry
-    return Encounter(situation, rng, brg, rel, aspect, cpa, tcpa)
+    return Encounter(situation, geometry)
 
 
 @njit(cache=True)

@@ -111,10 +111,8 @@ class PlanResult:
     """(n_candidates,) χ_ca of every candidate."""
     speed_factors: Array
     """(n_candidates,) P of every candidate."""
-    costs: dict[str, Array]
-    """Each of the seven terms (``cost.COST_NAMES``) as an (n_candidates,) read-only array."""
-    total_cost: Array
-    """(n_candidates,) the sum of the seven terms."""
+    cost_terms: Array
+    """(8, n_candidates) the seven terms in ``cost.COST_NAMES`` order, then their sum (read-only)."""
     chosen_index: int
     nominal_index: int
     """Index of the candidate (χ_ca = 0, P = 1), which follows the autopilot."""
@@ -130,6 +128,16 @@ class PlanResult:
     """The memory the costs were computed with (reset to nominal when inactive)."""
     memory_out: PlannerMemory
     """The memory to pass to the next plan."""
+
+    @property
+    def costs(self) -> dict[str, Array]:
+        """Each of the seven terms (``cost.COST_NAMES``) as an (n_candidates,) read-only row of ``cost_terms``."""
+        return dict(zip(costs.COST_NAMES, self.cost_terms, strict=False))
+
+    @property
+    def total_cost(self) -> Array:
+        """(n_candidates,) the sum of the seven terms."""
+        return self.cost_terms[7]
 
     @property
     def time_s(self) -> float:
@@ -276,6 +284,24 @@ def _held_rows(held: tuple[tuple[str, int], ...], held_stages: tuple[tuple[str, 
     return readonly(np.array([[situations.get(tid, -1) for tid in ids], [stages.get(tid, 0) for tid in ids],
                               [tid in passed for tid in ids], [tid in in_play for tid in ids]],
                              dtype=np.int64).reshape(4, len(ids)), np.int64)
+
+
+@lru_cache(maxsize=256)
+def _remembered(ids: tuple[str, ...], codes: bytes, flags: bytes,
+                in_play: bytes) -> tuple[tuple[tuple[str, int], ...], tuple[tuple[str, int], ...], tuple[str, ...],
+                                         tuple[str, ...]]:
+    """The inverse of :func:`_held_rows`: the memory's situations, stages, in-play and passed ids from a plan's rows.
+
+    ``codes`` the bytes of the int block's rows ``SITUATION``, ``STAGE``; ``flags`` those of the flag rows
+    ``HOLD_SITUATION`` … ``STAYS_PASSED``; ``in_play`` those of ``STAYS_IN_PLAY``. Cached: a pure function of values
+    that stay the same from plan to plan while an encounter lasts.
+    """
+    n = len(ids)
+    situations, stages = np.frombuffer(codes, dtype=np.int64).reshape(2, n).tolist()
+    hold_situation, hold_stage, stays_passed = np.frombuffer(flags, dtype=np.bool_).reshape(3, n).tolist()
+    return (tuple(compress(zip(ids, situations, strict=True), hold_situation)),
+            tuple(compress(zip(ids, stages, strict=True), hold_stage)),
+            tuple(compress(ids, np.frombuffer(in_play, dtype=np.bool_).tolist())), tuple(compress(ids, stays_passed)))
 
 
 _PACKED: dict[int, tuple[SbmpcParams, Array, Array, Array]] = {}
@@ -768,26 +794,22 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
             memory.release_due, model_constants(own.model), n_nodes, basis, first, time_s)
     costs.frozen(codes, values, flags, tn, te, out, costed_stage, judged, rules, terms)
     pred = prediction(grid, float(params.prediction_step_s), nodes, release, answered)
-    encounter = Encounter(codes[SITUATION], values[RANGE], values[BEARING], values[RELATIVE_BEARING], values[ASPECT],
-                          values[CPA], values[TCPA])
+    encounter = Encounter(codes[SITUATION], values[RANGE:TCPA + 1])  # the same rows as ``encounter.classify``'s
     memory_in = memory if active else NOMINAL_MEMORY
-    ids, (situations, stages) = tg.ids, codes[:COST_STAGE].tolist()
-    hold_situation, hold_stage, stays_passed = flags[HOLD_SITUATION:].tolist()
-    held = tuple(compress(zip(ids, situations, strict=True), hold_situation))
-    held_stages = tuple(compress(zip(ids, stages, strict=True), hold_stage))
+    held, held_stages, in_play, passed = _remembered(tg.ids, codes[:COST_STAGE].tobytes(),
+                                                     flags[HOLD_SITUATION:].tobytes(), out[STAYS_IN_PLAY].tobytes())
     # a change from the offsets in force, the return to the route at an inactive plan included (the hold time then
     # runs from the return, so a new maneuver does not follow it within hold_s unless collision-grade)
     chosen_offset, chosen_factor = float(offsets[chosen]), float(factors[chosen])
     changed = chosen_offset != memory.course_offset_rad or chosen_factor != memory.speed_factor
     memory_out = PlannerMemory(chosen_offset, chosen_factor, held, held_stages,
-                               observation.time_s if changed else memory_in.changed_at_s,
-                               tuple(compress(ids, out[STAYS_IN_PLAY].tolist())), tuple(compress(ids, stays_passed)),
+                               observation.time_s if changed else memory_in.changed_at_s, in_play, passed,
                                bool(deferred) and not changed)
     return PlanResult(
         observation=observation, params=params, active=active, assessed=flags[ASSESSED], hazard_only=out[HAZARD_ONLY],
         stand_on_stage=codes[STAGE], costed_stand_on_stage=costed_stage, course_ref_rad=float(course_ref_rad),
         speed_ref_mps=route.speed_mps, course_offsets_rad=offsets, speed_factors=factors,
-        costs={name: terms[k] for k, name in enumerate(costs.COST_NAMES)}, total_cost=terms[7], chosen_index=chosen,
+        cost_terms=terms, chosen_index=chosen,
         nominal_index=nominal, encounter=encounter, safe_distance_m=values[SAFE],
         measures=costs.measures((measured, side, ahead), judged, rules), prediction=pred, targets_north_m=tn,
         targets_east_m=te, memory_in=memory_in, memory_out=memory_out)
