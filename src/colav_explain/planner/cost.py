@@ -41,7 +41,7 @@ from colav_explain.planner.cpa import (
     cpa_and_hazard,
 )
 from colav_explain.planner.params import SbmpcParams
-from colav_explain.sim.state import kernel_array
+from colav_explain.sim.state import frozen, kernel_array
 
 Array = NDArray[np.float64]
 
@@ -123,13 +123,6 @@ class Measures:
     def aspect_at_cpa_rad(self) -> Array:
         """(k, i) own ship's bearing from the target's course at the CPA (the side of its track; transitions)."""
         return self.values[ASPECT_RAD]
-
-
-def frozen(*arrays: NDArray) -> tuple[NDArray, ...]:
-    """The arrays, made read-only in place (fresh kernel outputs: freeze each block once, then take views)."""
-    for a in arrays:
-        a.setflags(write=False)
-    return arrays
 
 
 @njit(cache=True)

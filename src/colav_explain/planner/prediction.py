@@ -41,7 +41,7 @@ from colav_explain.sim.guidance import (
     los_angle,
     los_direction_from_cross,
 )
-from colav_explain.sim.state import inner_array, kernel_array
+from colav_explain.sim.state import frozen, inner_array, kernel_array
 from colav_explain.sim.vessel_models import VesselModel, model_constants, rk4_turning, small_turns, wrap_free
 
 Array = NDArray[np.float64]
@@ -508,8 +508,7 @@ def prediction(grid: tuple[Array, Array, NDArray[np.int64], int], step_s: float,
     targets that held the offsets. The arrays are the rollout's own, frozen in place.
     """
     time_s, basis, first, _ = grid
-    for a in (nodes, release, answered):
-        a.setflags(write=False)
+    frozen(nodes, release, answered)
     return OwnPrediction(time_s, nodes, basis, first, step_s, release[0], answered, release[1:])
 
 

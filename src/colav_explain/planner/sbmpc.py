@@ -35,7 +35,7 @@ from colav_explain.planner.prediction import (
     sampling,
 )
 from colav_explain.sim.guidance import guide_kernel, leg_kernel
-from colav_explain.sim.state import Observation, kernel_array, readonly
+from colav_explain.sim.state import Observation, frozen, kernel_array, readonly
 from colav_explain.sim.vessels import model_constants
 
 Array = NDArray[np.float64]
@@ -481,7 +481,7 @@ def _assess(observation: Observation, rows: NDArray[np.int64], limits: Array,
         _own_state(observation), int(own.leg_index), kernel_array(own.route.legs), kernel_array(tg.north_m),
         kernel_array(tg.east_m), kernel_array(tg.course_rad), kernel_array(tg.speed_mps), kernel_array(tg.length_m),
         kernel_array(rows, np.int64), limits, reach)
-    costs.frozen(codes, values, flags)
+    frozen(codes, values, flags)
     return codes, values, flags, course_ref_rad, leg, may_act
 
 
@@ -792,7 +792,7 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
             kernel_array(tg.length_m), _memory_rows(memory, tg.ids), limits, weights, scoring, offsets, factors,
             maneuvering, keep, float(memory.course_offset_rad), float(memory.speed_factor), recent,
             memory.release_due, model_constants(own.model), n_nodes, basis, first, time_s)
-    costs.frozen(codes, values, flags, tn, te, out, costed_stage, judged, rules, terms)
+    frozen(codes, values, flags, tn, te, out, costed_stage, judged, rules, terms)
     pred = prediction(grid, float(params.prediction_step_s), nodes, release, answered)
     encounter = Encounter(codes[SITUATION], values[RANGE:TCPA + 1])  # the same rows as ``encounter.classify``'s
     memory_in = memory if active else NOMINAL_MEMORY

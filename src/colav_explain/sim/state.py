@@ -21,6 +21,18 @@ def readonly(values: object, dtype: type = float) -> NDArray:
     return out
 
 
+def frozen(*arrays: NDArray) -> tuple[NDArray, ...]:
+    """The arrays, made read-only in place (fresh kernel outputs: freeze each block once, then take views).
+
+    ``setflags(False)``, the flag given by position: parsing ``write=False`` cost 0.3 µs more per array than the
+    flag itself (0.49 against 0.19 µs), and a plan freezes 18 arrays. numpy's method takes ``write`` first by
+    position (``ndarray.setflags(write=None, align=None, uic=None)``); its type stubs list the flags as keywords only.
+    """
+    for a in arrays:
+        a.setflags(False)  # type: ignore[call-arg]
+    return arrays
+
+
 def kernel_array(values: object, dtype: DTypeLike = np.float64) -> NDArray:
     """``values`` as the one array type the compiled kernels take: read-only, C-contiguous, ``dtype``, at least 1-D.
 
@@ -85,9 +97,7 @@ class TargetStates:
 
         The new arrays are taken over and made read-only: the caller hands them over and keeps no reference.
         """
-        fresh = [a for a in (north_m, east_m, course_rad, speed_mps) if a is not None]
-        for a in fresh:
-            a.setflags(write=False)
+        frozen(*(a for a in (north_m, east_m, course_rad, speed_mps) if a is not None))
         return TargetStates(self.ids, north_m, east_m, self.course_rad if course_rad is None else course_rad,
                             self.speed_mps if speed_mps is None else speed_mps, self.length_m, self.width_m)
 

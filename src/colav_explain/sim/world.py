@@ -14,7 +14,7 @@ from colav_explain.jit import njit
 from colav_explain.scenario.model import Scenario, TargetSpec
 from colav_explain.sim import target_motion
 from colav_explain.sim.guidance import RouteGeometry, guide, guide_kernel, update_leg
-from colav_explain.sim.state import Observation, OwnShipState, TargetStates, readonly
+from colav_explain.sim.state import Observation, OwnShipState, TargetStates, frozen, readonly
 from colav_explain.sim.vessel_models import rk4_kernel
 from colav_explain.sim.vessels import get_model, model_constants
 
@@ -142,9 +142,7 @@ class Steps:
     def join(parts: list[Steps]) -> Steps:
         """Consecutive steps as one (``parts`` not empty)."""
         own, targets = np.concatenate([p.own for p in parts]), np.concatenate([p.targets for p in parts])
-        own.setflags(write=False)
-        targets.setflags(write=False)
-        return Steps(parts[0].first, own, targets)
+        return Steps(parts[0].first, *frozen(own, targets))
 
     @property
     def count(self) -> int:
@@ -203,8 +201,7 @@ def advance(world: World, course_offset_rad: float, speed_factor: float, dt_s: f
         float(own.speed_mps), int(own.leg_index), float(course_offset_rad), float(speed_factor),
         float(own.route.speed_mps), model_constants(own.model), float(dt_s), float(limit_s), int(n_steps), tg.north_m,
         tg.east_m, tg.course_rad, tg.speed_mps, *tg.velocity())
-    own_rows.setflags(write=False)
-    target_rows.setflags(write=False)
+    frozen(own_rows, target_rows)
     if m == n_steps:
         return Steps(world, own_rows[:m], target_rows[:m]), _world_at(world, own_rows, target_rows, m)
     return Steps(world, own_rows[:m + 1], target_rows[:m + 1]), None
