@@ -59,7 +59,7 @@ def full_measures(pred: OwnPrediction, observation: Observation, values, codes, 
 def two_full_passes(observation: Observation, memory: sbmpc.PlannerMemory, params: SbmpcParams):
     """The planner's passes as before: the full measures after each rollout, then the decision on the last."""
     own, tg = observation.own, observation.targets
-    limits, weights, _ = sbmpc._packed(params)
+    limits, weights, _, _ = sbmpc._packed(params)
     codes, values, flags, _, leg, _ = sbmpc._assess(observation, sbmpc._memory_rows(memory, tg.ids), limits)
     offsets, factors, _, keep, maneuvering = sbmpc._candidates(params.course_offsets_rad, params.speed_factors,
                                                                memory.course_offset_rad, memory.speed_factor)

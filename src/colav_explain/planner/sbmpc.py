@@ -304,15 +304,16 @@ def _remembered(ids: tuple[str, ...], codes: bytes, flags: bytes,
             tuple(compress(ids, np.frombuffer(in_play, dtype=np.bool_).tolist())), tuple(compress(ids, stays_passed)))
 
 
-_PACKED: dict[int, tuple[SbmpcParams, Array, Array, Array]] = {}
+_PACKED: dict[int, tuple[SbmpcParams, Array, Array, Array, tuple[Array, Array, NDArray[np.int64], int]]] = {}
 """:func:`_packed`'s results by the identity of the parameters they were packed from (each entry keeps its parameters
 alive, so that their id is not reused while it is there; hashing the 36 fields cost more than the packing saves)."""
 
 
-def _packed(params: SbmpcParams) -> tuple[Array, Array, Array]:
+def _packed(params: SbmpcParams) -> tuple[Array, Array, Array, tuple[Array, Array, NDArray[np.int64], int]]:
     """The parameters of :func:`_assess_kernel`, of :func:`_decide_kernel` and of the rest of :func:`_plan_kernel`.
 
     Read-only float arrays; the third: K_coll, p, q, the horizon (s), the side deadband (rad) and the rollout step (s).
+    Then the predictions' sampling grid (``prediction.sampling``).
 
     Cached: a pure function of the frozen parameters (numba takes an array faster than a tuple of floats).
     """
@@ -328,8 +329,8 @@ def _packed(params: SbmpcParams) -> tuple[Array, Array, Array]:
         scoring = (p.k_coll, p.p_exponent, p.q_exponent, p.horizon_s, p.side_deadband_rad, p.prediction_step_s)
         if len(_PACKED) >= 64:
             _PACKED.clear()
-        entry = _PACKED[id(params)] = (params, readonly(assess), readonly(decide), readonly(scoring))
-    return entry[1], entry[2], entry[3]
+        entry = _PACKED[id(params)] = (params, readonly(assess), readonly(decide), readonly(scoring), sampling(params))
+    return entry[1], entry[2], entry[3], entry[4]
 
 
 @njit(cache=True)
@@ -779,10 +780,9 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
     """
     own, tg = observation.own, observation.targets
     route = own.route
-    limits, weights, scoring = _packed(params)
+    limits, weights, scoring, grid = _packed(params)
     offsets, factors, nominal, keep, maneuvering = _candidates(params.course_offsets_rad, params.speed_factors,
                                                                memory.course_offset_rad, memory.speed_factor)
-    grid = sampling(params)
     time_s, basis, first, n_nodes = grid
     recent = _recent_change(observation, memory, params)
     codes, values, flags, course_ref_rad, nodes, release, answered, (tn, te), measured, side, ahead, out, \
