@@ -335,9 +335,6 @@ def _roll(nodes: Array, release: Array, lane: NDArray[np.int64], begin: NDArray[
     n_held, n_begun = 0, 0
     small = small_turns(constants, step_s)
     one_leg = legs.shape[0] == 1
-    in_order = True
-    for i in range(n_run):
-        in_order = in_order and lane[i] == i
     for c in range(begin[0], n_nodes):
         while n_begun < n_run and begin[n_begun] <= c:
             i = n_begun
@@ -365,12 +362,8 @@ def _roll(nodes: Array, release: Array, lane: NDArray[np.int64], begin: NDArray[
             cross[i] = cross_track(north[i] - lane_legs[0, i], east[i] - lane_legs[1, i], lane_legs[3, i],
                                    lane_legs[4, i])
             course_ref[i] = los_angle(lane_legs[2, i], lookahead_m, cross[i])
-        if in_order:  # the first rollout: rollout i is candidate i, and the stores vectorise
-            for i in range(np.uint64(n_begun)):
-                _store_node(nodes, c, i, north[i], east[i], speed[i], cos_course[i], sin_course[i])
-        else:
-            for i in range(n_begun):
-                _store_node(nodes, c, lane[i], north[i], east[i], speed[i], cos_course[i], sin_course[i])
+        for i in range(n_begun):
+            _store_node(nodes, c, lane[i], north[i], east[i], speed[i], cos_course[i], sin_course[i])
         if n_held > 0:
             node_vn, node_ve = nodes[2, c], nodes[3, c]
             for j in range(n_answered):

@@ -792,7 +792,7 @@ def plan(observation: Observation, memory: PlannerMemory, params: SbmpcParams) -
             kernel_array(tg.length_m), _memory_rows(memory, tg.ids), limits, weights, scoring, offsets, factors,
             maneuvering, keep, float(memory.course_offset_rad), float(memory.speed_factor), recent,
             memory.release_due, model_constants(own.model), n_nodes, basis, first, time_s)
-    frozen(codes, values, flags, tn, te, out, costed_stage, judged, rules, terms)
+    frozen(codes, values, flags, tn, te, out, costed_stage, terms)  # the measures' blocks: ``cost.measures``
     pred = prediction(grid, float(params.prediction_step_s), nodes, release, answered)
     encounter = Encounter(codes[SITUATION], values[RANGE:TCPA + 1])  # the same rows as ``encounter.classify``'s
     memory_in = memory if active else NOMINAL_MEMORY
