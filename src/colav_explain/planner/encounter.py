@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 
 from colav_explain.jit import njit
 from colav_explain.planner.params import SbmpcParams
-from colav_explain.sim.state import kernel_array
+from colav_explain.sim.state import frozen, kernel_array
 from colav_explain.sim.vessel_models import wrap_kernel
 
 SITUATIONS = ("none", "head-on", "overtaking", "overtaken", "crossing-give-way", "crossing-stand-on")
@@ -132,9 +132,7 @@ def classify(own_north_m: float, own_east_m: float, own_course_rad: float, own_s
                                            float(own_speed_mps), f64(north_m), f64(east_m), f64(course_rad),
                                            f64(speed_mps), float(params.moving_speed_mps),
                                            float(params.head_on_angle_rad), float(params.overtaking_angle_rad))
-    situation.setflags(write=False)
-    geometry.setflags(write=False)
-    return Encounter(situation, geometry)
+    return Encounter(*frozen(situation, geometry))
 
 
 @njit(cache=True)

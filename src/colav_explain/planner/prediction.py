@@ -45,6 +45,8 @@ from colav_explain.sim.state import frozen, inner_array, kernel_array
 from colav_explain.sim.vessel_models import VesselModel, model_constants, rk4_turning, small_turns, wrap_free
 
 Array = NDArray[np.float64]
+SamplingGrid = tuple[Array, Array, NDArray[np.int64], int]
+"""A cost grid (:func:`sampling`): sample times (s), Hermite basis, interval starts, node count."""
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -81,8 +83,7 @@ class OwnPrediction:
         """(4, n_candidates, n_samples + 1) positions and velocities on the cost grid, read-only (kept once made)."""
         out = self._samples
         if out is None:
-            out = hermite_samples(self.nodes, self.basis, self.first_sample)
-            out.setflags(write=False)
+            out, = frozen(hermite_samples(self.nodes, self.basis, self.first_sample))
             object.__setattr__(self, "_samples", out)
         return out
 
@@ -116,7 +117,7 @@ class OwnPrediction:
         names = ("time_s", "nodes", "basis", "first_sample", "step_s", "return_time_s", "answered", "release_state")
         for name, value in zip(names, state, strict=True):
             if isinstance(value, np.ndarray):
-                value.setflags(write=False)  # unpickled arrays are fresh and writable; the fields are read-only
+                frozen(value)  # unpickled arrays are fresh and writable; the fields are read-only
             object.__setattr__(self, name, value)
         object.__setattr__(self, "_samples", None)
 
@@ -188,7 +189,7 @@ def on_route_distance2(north_m: float, east_m: float, legs: Array, leg: int, cro
 
 
 @lru_cache(maxsize=16)
-def _sampling(step_s: float, sample_s: float, n_samples: int) -> tuple[Array, Array, NDArray[np.int64], int]:
+def _sampling(step_s: float, sample_s: float, n_samples: int) -> SamplingGrid:
     """The sample times (s), the Hermite basis and interval starts (:func:`_hermite_basis`) and the node count.
 
     Read-only arrays, shared by every prediction on this grid (cached: a pure function of the three numbers).
@@ -196,8 +197,7 @@ def _sampling(step_s: float, sample_s: float, n_samples: int) -> tuple[Array, Ar
     n_nodes = node_count(step_s, sample_s, n_samples)
     basis, first = _hermite_basis(step_s, sample_s, n_nodes, n_samples)
     time_s: Array = np.asarray(np.arange(n_samples + 1) * sample_s, dtype=np.float64)
-    for a in (time_s, basis, first):
-        a.setflags(write=False)
+    frozen(time_s, basis, first)
     return time_s, basis, first, n_nodes
 
 
@@ -488,12 +488,12 @@ def predict_own(north_m: float, east_m: float, course_rad: float, speed_mps: flo
     return prediction(grid, float(h), nodes, release, answered)
 
 
-def sampling(params: SbmpcParams) -> tuple[Array, Array, NDArray[np.int64], int]:
+def sampling(params: SbmpcParams) -> SamplingGrid:
     """The cost grid of ``params``: sample times (s), Hermite basis, interval starts, node count (:func:`_sampling`)."""
     return _sampling(float(params.prediction_step_s), float(params.sample_step_s), int(params.n_samples))
 
 
-def prediction(grid: tuple[Array, Array, NDArray[np.int64], int], step_s: float, nodes: Array, release: Array,
+def prediction(grid: SamplingGrid, step_s: float, nodes: Array, release: Array,
                answered: NDArray[np.bool_]) -> OwnPrediction:
     """The :class:`OwnPrediction` of a rollout's outputs (:func:`rollout_kernel`'s nodes and releases), read-only.
 

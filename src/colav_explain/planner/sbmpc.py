@@ -28,6 +28,7 @@ from colav_explain.planner.encounter import Encounter
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.prediction import (
     OwnPrediction,
+    SamplingGrid,
     on_route_distance2,
     predict_targets,
     prediction,
@@ -304,12 +305,12 @@ def _remembered(ids: tuple[str, ...], codes: bytes, flags: bytes,
             tuple(compress(ids, np.frombuffer(in_play, dtype=np.bool_).tolist())), tuple(compress(ids, stays_passed)))
 
 
-_PACKED: dict[int, tuple[SbmpcParams, Array, Array, Array, tuple[Array, Array, NDArray[np.int64], int]]] = {}
+_PACKED: dict[int, tuple[SbmpcParams, Array, Array, Array, SamplingGrid]] = {}
 """:func:`_packed`'s results by the identity of the parameters they were packed from (each entry keeps its parameters
 alive, so that their id is not reused while it is there; hashing the 36 fields cost more than the packing saves)."""
 
 
-def _packed(params: SbmpcParams) -> tuple[Array, Array, Array, tuple[Array, Array, NDArray[np.int64], int]]:
+def _packed(params: SbmpcParams) -> tuple[Array, Array, Array, SamplingGrid]:
     """The parameters of :func:`_assess_kernel`, of :func:`_decide_kernel` and of the rest of :func:`_plan_kernel`.
 
     Read-only float arrays; the third: K_coll, p, q, the horizon (s), the side deadband (rad) and the rollout step (s).

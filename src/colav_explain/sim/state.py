@@ -17,7 +17,7 @@ Array = NDArray[np.float64]
 def readonly(values: object, dtype: type = float) -> NDArray:
     """A read-only numpy copy of ``values``."""
     out: NDArray = np.array(values, dtype=dtype)
-    out.setflags(write=False)
+    frozen(out)
     return out
 
 
