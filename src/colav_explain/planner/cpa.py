@@ -196,11 +196,12 @@ def cpa_and_hazard(nodes: Array, basis: Array, first: NDArray[np.int64], step_s:
                 if measured[i]:
                     _unmeasured(out, side, ahead, k, i)
             continue
-        if k % _BLOCK == 0:  # the next _BLOCK candidates' nodes: one cache line (and page) of each row × node of
-            for q in range(4):  # ``nodes`` (the last candidate repeated past the end)
-                for c in range(n_nodes):
-                    for b in range(_BLOCK):
-                        block[b, q, c] = nodes[q, c, min(k + b, n_cand - 1)]
+        if k % _BLOCK == 0:  # the next _BLOCK candidates' nodes (the last one repeated past the end): one cache line
+            for b in range(_BLOCK):  # (and page) of each row × node of ``nodes``. A candidate at a time: its stores
+                kk = min(k + b, n_cand - 1)  # are contiguous, and the reads after the first candidate's hit the lines
+                for q in range(4):  # that one brought in
+                    for c in range(np.uint64(n_nodes)):  # unsigned: no negative-index wrap-around
+                        block[b, q, c] = nodes[q, c, kk]
         own = block[k % _BLOCK]
         _own_boxes(own, step_s, own_box)
         done[:] = False
