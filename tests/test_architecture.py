@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 SRC = Path(__file__).resolve().parents[1] / "src" / "colav_explain"
-BASE = {"errors", "units", "geometry", "jit"}
+BASE = {"errors", "units", "geometry", "jit", "values"}
 LAYERS = ["scenario", "sim", "planner", "pipeline", "explain", "batch", "present", "cli"]
 MODULE_LAYER = {"pipeline": "pipeline", "run_setup": "pipeline", "metrics": "pipeline", "summary": "pipeline",
                 "seamanship": "pipeline",

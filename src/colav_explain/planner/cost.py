@@ -42,6 +42,7 @@ from colav_explain.planner.cpa import (
 )
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.sim.state import frozen, kernel_array
+from colav_explain.values import slot_init
 
 Array = NDArray[np.float64]
 
@@ -60,6 +61,7 @@ TRANSITIONS = ("none", "switching sides while overtaking", "port move in a starb
 """Which Hagen-2018 transition a candidate triggers; index = transition code."""
 
 
+@slot_init
 @dataclass(frozen=True, slots=True, eq=False)
 class Measures:
     """The quantities that give the costs meaning, per candidate (k) and target (i).

@@ -23,6 +23,7 @@ from colav_explain.jit import njit
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.sim.state import frozen, kernel_array
 from colav_explain.sim.vessel_models import wrap_kernel
+from colav_explain.values import slot_init
 
 SITUATIONS = ("none", "head-on", "overtaking", "overtaken", "crossing-give-way", "crossing-stand-on")
 """Situation names; index = situation code."""
@@ -39,6 +40,7 @@ STAND_ON_NONE, STAND_ON_KEEP, STAND_ON_MAY_ACT, STAND_ON_MUST_ACT = range(4)
 """Not stand-on; keep course and speed (17(a)(i)); may act alone (17(a)(ii)); must act (17(b))."""
 
 
+@slot_init
 @dataclass(frozen=True, slots=True, eq=False)
 class Encounter:
     """Per-target geometry and COLREG situation at the planning time (read-only arrays of shape (n_targets,)).

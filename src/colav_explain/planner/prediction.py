@@ -43,12 +43,14 @@ from colav_explain.sim.guidance import (
 )
 from colav_explain.sim.state import frozen, inner_array, kernel_array
 from colav_explain.sim.vessel_models import VesselModel, model_constants, rk4_turning, small_turns, wrap_free
+from colav_explain.values import slot_init
 
 Array = NDArray[np.float64]
 SamplingGrid = tuple[Array, Array, NDArray[np.int64], int]
 """A cost grid (:func:`sampling`): sample times (s), Hermite basis, interval starts, node count."""
 
 
+@slot_init
 @dataclass(frozen=True, slots=True, eq=False)
 class OwnPrediction:
     """Predicted own-ship motion per candidate: the integration nodes, and the cost grid's samples from them.

@@ -38,10 +38,12 @@ from colav_explain.planner.prediction import (
 from colav_explain.sim.guidance import guide_kernel, leg_kernel
 from colav_explain.sim.state import Observation, frozen, kernel_array, readonly
 from colav_explain.sim.vessels import model_constants
+from colav_explain.values import slot_init
 
 Array = NDArray[np.float64]
 
 
+@slot_init
 @dataclass(frozen=True, slots=True)
 class PlannerMemory:
     """What the planner carries from one plan to the next: the offsets it chose last and the situations."""
@@ -83,6 +85,7 @@ NOMINAL_MEMORY = PlannerMemory()
 """The memory of a planner that has not manoeuvred (follows the autopilot)."""
 
 
+@slot_init
 @dataclass(frozen=True, slots=True, eq=False)
 class PlanResult:
     """Everything one planning call produced; the explanation engine reads only this."""

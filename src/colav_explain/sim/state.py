@@ -10,6 +10,7 @@ from numpy.typing import DTypeLike, NDArray
 from colav_explain.geometry import velocity
 from colav_explain.sim.guidance import RouteGeometry
 from colav_explain.sim.vessels import VesselModel
+from colav_explain.values import slot_init
 
 Array = NDArray[np.float64]
 
@@ -58,6 +59,7 @@ def inner_array(values: object, dtype: DTypeLike = np.float64) -> NDArray:
     return np.array(values, dtype=dtype, order="C", ndmin=1)
 
 
+@slot_init
 @dataclass(frozen=True, slots=True)
 class OwnShipState:
     """Own-ship state as observed by the planner."""
@@ -72,6 +74,7 @@ class OwnShipState:
     model: VesselModel
 
 
+@slot_init
 @dataclass(frozen=True, slots=True, eq=False)
 class TargetStates:
     """Target vessels as observed (perfect knowledge, as in the paper): arrays of shape (n_targets,)."""
@@ -111,6 +114,7 @@ class TargetStates:
         return velocity(self.course_rad, self.speed_mps)
 
 
+@slot_init
 @dataclass(frozen=True, slots=True)
 class Observation:
     """Everything the planner sees at one planning time."""
