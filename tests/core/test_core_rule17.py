@@ -14,6 +14,7 @@ from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.sbmpc import NOMINAL_MEMORY, PlannerMemory, plan
 from colav_explain.present.explanation_text import explanation_text
 from colav_explain.sim import target_behaviour as tb
+from colav_explain.sim.vessels import FERRY
 from colav_explain.sim.world import initial_world, step
 
 PARAMS = SbmpcParams()
@@ -158,3 +159,31 @@ def test_a_stand_on_vessel_acts_only_once_the_give_way_vessel_has_not(scenario_o
     assert kept and not any(p.maneuvers for p in kept)
     d = np.hypot(run.own_north_m - run.targets_north_m[0], run.own_east_m - run.targets_east_m[0])
     assert d.min() > PARAMS.d_safe_m
+
+
+def test_an_overtaker_is_on_the_side_of_its_track_the_own_ship_is_on():
+    # nearly astern, 1° to port by bearing, but the own ship is on the overtaker's port side (aspect −1.2°): it
+    # passes on the own starboard side, so a port turn is away from it; by bearing alone it would be a 17(c) turn
+    rel, aspect = math.radians(-179.0), math.radians(-1.2)
+    assert not costs.on_port_side(enc.OVERTAKEN, rel, aspect)
+    assert costs.on_port_side(enc.OVERTAKEN, math.radians(179.0), math.radians(1.2))
+    # any other situation by the relative bearing
+    assert costs.on_port_side(enc.CROSSING_STAND_ON, rel, aspect)
+    assert not costs.on_port_side(enc.HEAD_ON, math.radians(3.0), math.radians(-2.0))
+
+
+def test_overtaken_from_the_starboard_quarter_the_turn_away_is_held(scenario_of):
+    # generated overtaken encounter 6 of seed 2035 (ferry), shifted to the origin: a 29 m vessel at 9.5 m/s from
+    # the own starboard quarter; the own ship's port turn away from it swings the overtaker's bearing through
+    # dead astern to the port quarter, which must not make the turn a Rule 17(c) turn and reverse it
+    run = run_scenario(scenario_of((0.0, 0.0, 43.33, 5.09), [("TS1", -3535.43, -1259.53, 32.39, 9.53)],
+                                   model="ferry", target_length_m=29.4, duration_s=1000.0))
+    acting = [p for p in run.plans if p.maneuvers and p.assessed[0]]
+    assert acting and acting[0].chosen_course_offset_rad < 0.0  # away from the overtaker, to port
+    assert all(p.chosen_course_offset_rad <= 0.0 for p in acting)  # never reversed to starboard
+    swung = [p for p in acting if p.encounter.relative_bearing_rad[0] < 0.0]
+    assert swung, "the overtaker's bearing crosses to the port quarter while the turn is held"
+    for p in swung:
+        assert p.measures.violation[p.chosen_index, 0] != costs.VIOLATION_PORT_TURN
+    d = np.hypot(run.own_north_m - run.targets_north_m[0], run.own_east_m - run.targets_east_m[0])
+    assert d.min() - (FERRY.length_m + 29.4) / 2.0 >= acting[0].safe_distance_m[0]  # hull clearance

@@ -128,6 +128,19 @@ class Measures:
 
 
 @njit(cache=True)
+def on_port_side(situation: int, relative_bearing_rad: float, aspect_rad: float) -> bool:
+    """Whether a target counts as on the own port side for Rule 17(c).
+
+    An overtaker by the side of its track the own ship is on (the own ship on its starboard side: it overtakes on
+    the own port side): nearly astern, its relative bearing changes sign as the own heading swings through a turn
+    away from it, its track does not. Any other target by its relative bearing (rad, < 0 to port).
+    """
+    if situation == enc.OVERTAKEN:
+        return aspect_rad > 0.0
+    return relative_bearing_rad < 0.0
+
+
+@njit(cache=True)
 def _rules(cpa: Array, side: NDArray[np.int64], crosses_ahead: NDArray[np.bool_], aspect_cpa: Array,
            situation: NDArray[np.int64], relative_bearing_rad: Array, aspect_rad: Array, assessed: NDArray[np.bool_],
            stand_on_stage: NDArray[np.int64], contact_m: Array, course_offsets_rad: Array,
@@ -145,7 +158,7 @@ def _rules(cpa: Array, side: NDArray[np.int64], crosses_ahead: NDArray[np.bool_]
         head_on, give_way = sit == enc.HEAD_ON, sit == enc.CROSSING_GIVE_WAY
         # Rule 17: keep course and speed at 17(a)(i); never to port for a vessel on the port side (17(c)), also
         # when overtaken by a vessel on the port side
-        port_side = relative_bearing_rad[i] < 0.0
+        port_side = on_port_side(sit, relative_bearing_rad[i], aspect_rad[i])
         stand_on = (sit == enc.CROSSING_STAND_ON) or ((sit == enc.OVERTAKEN) and port_side)
         keep = stand_on_stage[i] == enc.STAND_ON_KEEP
         rel0, asp0 = relative_bearing_rad[i], aspect_rad[i]
@@ -226,18 +239,19 @@ def measures(blocks: tuple[Array, NDArray[np.int64], NDArray[np.bool_]], judged:
 
 @njit(cache=True)
 def _port_turns_against(violation: NDArray[np.int64], seen: NDArray[np.bool_], situation: NDArray[np.int64],
-                        relative_bearing_rad: Array, course_offsets_rad: Array) -> None:
+                        relative_bearing_rad: Array, aspect_rad: Array, course_offsets_rad: Array) -> None:
     """Port turns towards the ``seen`` targets (hazard-only on a collision course) head-on or on the port side.
 
     A port turn for a head-on vessel (Rule 14(a)) or for a crossing or overtaking vessel on the own port side
-    (Rule 17(c)) works against that vessel's own action to starboard whether or not a Rule 7 risk of collision is
-    established yet by its time: a target on a collision course (straight-line CPA inside the Rule 7 ring) that some
-    candidate brings inside its safety distance is seen by the planner, so these two rules are judged for it too
-    (the other rules wait for the assessment; a clear passing is judged for none). Writes the (k, i) ``violation``
-    codes in place.
+    (Rule 17(c), the side by :func:`on_port_side`) works against that vessel's own action to starboard whether or not
+    a Rule 7 risk of collision is established yet by its time: a target on a collision course (straight-line CPA
+    inside the Rule 7 ring) that some candidate brings inside its safety distance is seen by the planner, so these two
+    rules are judged for it too (the other rules wait for the assessment; a clear passing is judged for none). Writes
+    the (k, i) ``violation`` codes in place.
     """
     for i in range(seen.shape[0]):
-        sit, port_side = situation[i], relative_bearing_rad[i] < 0.0
+        sit = situation[i]
+        port_side = on_port_side(sit, relative_bearing_rad[i], aspect_rad[i])
         if seen[i] and (sit == enc.HEAD_ON or ((sit == enc.CROSSING_STAND_ON or sit == enc.OVERTAKEN) and port_side)):
             for k in range(course_offsets_rad.shape[0]):
                 if course_offsets_rad[k] < 0.0:

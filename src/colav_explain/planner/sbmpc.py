@@ -679,7 +679,8 @@ def _decide_kernel(measured: Array, side_at_cpa: NDArray[np.int64], crosses_ahea
         on_course[i] = out[HAZARD_ONLY, i] and values[CPA, i] < ring_m
         far[i] = values[RANGE, i] >= ring_m
     if any_hazard_only:
-        costs._port_turns_against(rules[0], on_course, situation, values[RELATIVE_BEARING], course_offsets_rad)
+        costs._port_turns_against(rules[0], on_course, situation, values[RELATIVE_BEARING], values[ASPECT],
+                                  course_offsets_rad)
     costs._without_side_switches_far_astern(rules[1], far, situation)
     active = assessed.any() or any_hazard_only or recent
     if not active:
