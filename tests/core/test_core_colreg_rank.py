@@ -9,12 +9,16 @@ import numpy as np
 
 from colav_explain.explain.api import explain
 from colav_explain.explain.views import candidate
+from colav_explain.pipeline import run_scenario
 from colav_explain.planner import cost as costs
 from colav_explain.planner import encounter as enc
 from colav_explain.planner.params import SbmpcParams
 from colav_explain.planner.sbmpc import NOMINAL_MEMORY, PlannerMemory, plan
 from colav_explain.present.explanation_text import explanation_text
 from colav_explain.present.plan_json import situation_dict
+from colav_explain.scenario.io import parse_scenario
+from colav_explain.scenario.model import Scenario
+from colav_explain.sim.world import initial_world, observe
 
 PARAMS = SbmpcParams()
 U = 8.0
@@ -183,3 +187,39 @@ def test_the_return_to_the_route_starts_the_hold_time(observation_of):
     assert p.active
     moved = p.course_offsets_rad != 0.0
     assert np.all(p.costs["course_change"][moved] >= PARAMS.recent_switch_cost)
+
+
+def crossing_squeeze() -> Scenario:
+    """Generated multi encounter 3 of seed 3008 (Telemetron), shifted to the origin: TS1 (133 m) fine on the
+    starboard bow crossing to port, meeting the own ship after about 400 s; TS2 (66 m) overtaking from the
+    starboard quarter. Neither is assessed at t = 0 (beyond the Rule 7 window); both are seen as hazards."""
+    def at(north_m: float, east_m: float) -> list[float]:
+        return [round(north_m - 9961.17, 2), round(east_m + 2655.32, 2)]
+
+    doc = {"format_version": 1, "id": "crossing-squeeze", "title": "t", "duration_s": 700.0, "time_step_s": 1.0,
+           "own_ship": {"model": "telemetron", "position_m": at(9961.17, -2655.32), "course_deg": 254.32,
+                        "speed_mps": 8.08, "route": {"waypoints_m": [at(9961.17, -2655.32), at(7604.76, -11050.36)],
+                                                     "speed_mps": 8.08}},
+           "targets": [{"id": "TS1", "position_m": at(10325.99, -8899.94), "course_deg": 111.47, "speed_mps": 8.21,
+                        "length_m": 132.8, "width_m": 22.1},
+                       {"id": "TS2", "position_m": at(11098.71, -1470.38), "course_deg": 245.6, "speed_mps": 11.67,
+                        "length_m": 66.4, "width_m": 11.1}]}
+    return parse_scenario(doc, "crossing-squeeze.yaml")
+
+
+def test_a_port_turn_towards_a_hazard_only_give_way_crosser_breaks_rule_15():
+    scenario = crossing_squeeze()
+    p = plan(observe(initial_world(scenario)), NOMINAL_MEMORY, PARAMS)
+    assert p.encounter.situation.tolist() == [enc.CROSSING_GIVE_WAY, enc.OVERTAKEN]
+    assert p.assessed.tolist() == [False, False] and p.hazard_only.tolist() == [True, True]
+    port = p.course_offsets_rad < 0.0
+    assert np.all(p.measures.violation[port, 0] == costs.VIOLATION_PORT_TURN)
+    assert np.all(p.measures.violation[~port, 0] == costs.NO_VIOLATION)  # the other rules wait for Rule 7
+    np.testing.assert_array_equal(p.costs["colregs"], table_weights(p).sum(axis=1))
+    k = p.candidate_index(math.radians(-45.0), 1.0)
+    assert any(b.target_id == "TS1" and b.clause == "15" for b in candidate(p, k).breaks)
+    # the give-way vessel's first action is to starboard or a speed reduction (Rules 15, 16), not 45° to port
+    assert p.maneuvers and p.chosen_course_offset_rad >= 0.0
+    run = run_scenario(scenario)
+    first = next(q for q in run.plans if q.maneuvers)
+    assert first.chosen_course_offset_rad >= 0.0

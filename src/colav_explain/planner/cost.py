@@ -240,19 +240,21 @@ def measures(blocks: tuple[Array, NDArray[np.int64], NDArray[np.bool_]], judged:
 @njit(cache=True)
 def _port_turns_against(violation: NDArray[np.int64], seen: NDArray[np.bool_], situation: NDArray[np.int64],
                         relative_bearing_rad: Array, aspect_rad: Array, course_offsets_rad: Array) -> None:
-    """Port turns towards the ``seen`` targets (hazard-only on a collision course) head-on or on the port side.
+    """Port turns towards the ``seen`` targets (hazard-only on a collision course): head-on, from starboard, to port.
 
     A port turn for a head-on vessel (Rule 14(a)) or for a crossing or overtaking vessel on the own port side
-    (Rule 17(c), the side by :func:`on_port_side`) works against that vessel's own action to starboard whether or not
-    a Rule 7 risk of collision is established yet by its time: a target on a collision course (straight-line CPA
-    inside the Rule 7 ring) that some candidate brings inside its safety distance is seen by the planner, so these two
-    rules are judged for it too (the other rules wait for the assessment; a clear passing is judged for none). Writes
-    the (k, i) ``violation`` codes in place.
+    (Rule 17(c), the side by :func:`on_port_side`) works against that vessel's own action to starboard, and for a
+    vessel crossing from starboard it heads across the bow of the vessel the own ship gives way to (Rules 15, 16:
+    to starboard or slower, astern of it), whether or not a Rule 7 risk of collision is established yet by its time:
+    a target on a collision course (straight-line CPA inside the Rule 7 ring) that some candidate brings inside its
+    safety distance is seen by the planner, so these rules are judged for it too (the other rules wait for the
+    assessment; a clear passing is judged for none). Writes the (k, i) ``violation`` codes in place.
     """
     for i in range(seen.shape[0]):
         sit = situation[i]
         port_side = on_port_side(sit, relative_bearing_rad[i], aspect_rad[i])
-        if seen[i] and (sit == enc.HEAD_ON or ((sit == enc.CROSSING_STAND_ON or sit == enc.OVERTAKEN) and port_side)):
+        if seen[i] and (sit == enc.HEAD_ON or sit == enc.CROSSING_GIVE_WAY
+                        or ((sit == enc.CROSSING_STAND_ON or sit == enc.OVERTAKEN) and port_side)):
             for k in range(course_offsets_rad.shape[0]):
                 if course_offsets_rad[k] < 0.0:
                     violation[k, i] = VIOLATION_PORT_TURN
