@@ -141,7 +141,8 @@ def _journal_lines(out: Path) -> list[bytes]:
 def test_an_interrupted_batch_resumes_without_rerunning_finished_scenarios(tmp_path, cli):
     folder = tmp_path / "in"
     folder.mkdir()
-    for i in range(3):
+    n = 8  # a run takes ~30 ms on a quick machine: enough of them that the kill after the first lands mid-way
+    for i in range(n):
         write_scenario(folder, f"case-{i}", HEAD_ON if i % 2 == 0 else CROSSING)
     out = tmp_path / "out"
     args = [sys.executable, "-m", "colav_explain", "batch", str(folder), "--out", str(out), "--workers", "1",
@@ -150,11 +151,11 @@ def test_an_interrupted_batch_resumes_without_rerunning_finished_scenarios(tmp_p
                             stderr=subprocess.DEVNULL)
     deadline = time.monotonic() + 120
     while len(_journal_lines(out)) < 1 and proc.poll() is None and time.monotonic() < deadline:
-        time.sleep(0.05)
+        time.sleep(0.002)
     proc.send_signal(signal.SIGKILL)
     proc.wait(timeout=30)
     before = _journal_lines(out)
-    assert 1 <= len(before) < 3, "the batch must really be interrupted mid-way"
+    assert 1 <= len(before) < n, "the batch must really be interrupted mid-way"
     assert not (out / "summary.parquet").exists()
     done = [json.loads(line)["scenario_id"] for line in before]
     # a line cut short by a kill is dropped on resume
@@ -162,18 +163,18 @@ def test_an_interrupted_batch_resumes_without_rerunning_finished_scenarios(tmp_p
         f.write(b'{"source": "half a li')
     result = cli("batch", str(folder), "--out", str(out), "--workers", "1", "--keep-runs")
     assert result.returncode == 0, result.stderr
-    assert f"resuming: {len(before)} of 3 scenarios already done" in result.stderr
+    assert f"resuming: {len(before)} of {n} scenarios already done" in result.stderr
     after = _journal_lines(out)
     assert after[: len(before)] == before                       # finished rows untouched, not run again
-    assert len(after) == 3
+    assert len(after) == n
     ids = [json.loads(line)["scenario_id"] for line in after]
-    assert sorted(ids) == [f"case-{i}" for i in range(3)] and ids[: len(done)] == done
+    assert sorted(ids) == sorted(f"case-{i}" for i in range(n)) and ids[: len(done)] == done
     rows = pq.read_table(out / "summary.parquet").to_pylist()
-    assert [r["scenario_id"] for r in rows] == [f"case-{i}" for i in range(3)]
+    assert [r["scenario_id"] for r in rows] == sorted(f"case-{i}" for i in range(n))
     assert all(r["status"] == "ok" for r in rows)
     assert rows[0]["full_run"] is None                          # run before the interruption, without --keep-runs
-    doc = json.loads(gzip.decompress((out / rows[2]["full_run"]).read_bytes()))
-    assert doc["scenario_id"] == "case-2" and len(doc["plans"]) == 220 // 5 + 1
+    doc = json.loads(gzip.decompress((out / rows[-1]["full_run"]).read_bytes()))  # the last, run after the resume
+    assert doc["scenario_id"] == f"case-{n - 1}" and len(doc["plans"]) == CROSSING["duration_s"] // 5 + 1
     assert (out / "report.html").exists()
     # once more: nothing left to do
     again = run_batch([str(folder)], out, workers=1, quiet=True)
@@ -293,12 +294,12 @@ def test_back_on_route_is_judged_only_when_the_run_lasts_long_enough():
 TIMINGS = ("planner_time_s", "run_time_s")
 
 
-@pytest.mark.parametrize("case", [("multi", 2027, 1, "ferry"), ("crossing-give-way", 7, 2, "telemetron")],
+@pytest.mark.parametrize("case", [("multi", 7, 9, "ferry"), ("crossing-give-way", 7, 2, "telemetron")],
                          ids=lambda c: f"{c[0]}-{c[3]}-s{c[1]}-{c[2]:03d}")
 def test_a_kept_run_is_made_once_with_the_same_digest_and_document(case):
     # --keep-runs digests the run and writes its whole document from one run (summarise_run): the digest reads only
     # the plans the digest-only loop makes, so the row and the compact run are summarise's, and the record is
-    # run_scenario's (gen-multi-ferry-s2027-001 skips inactive plans with passed targets in the memory)
+    # run_scenario's (gen-multi-ferry-s7-009 skips inactive plans with passed targets in the memory)
     doc = encounter_document(*case)
     scenario = parse_scenario(doc, f"{doc['id']}.yaml")
     outcome, run = summarise_run(scenario)

@@ -1,6 +1,7 @@
-"""Seamanship changes 19-21, 23 and 24 (docs/planner.md): "switching sides" only with the overtaker close, every target
-in play holds the maneuver, a vessel ahead is not passed because the own ship has stopped or slowed (nor while the
-route it returns to runs into it), and a speed reduction is not released while a vessel is stood on for at 17(a)(i)."""
+"""Seamanship changes 19-21, 23 and 24 (docs/planner.md): "switching sides" only with the other vessel close, every
+target in play holds the maneuver, a vessel ahead is not passed because the own ship has stopped or slowed (nor while
+the route it returns to runs into it), and a speed reduction is not released while a vessel is stood on for at
+17(a)(i)."""
 
 from __future__ import annotations
 
@@ -49,6 +50,37 @@ def test_crossing_the_track_of_an_overtaker_far_astern_is_no_transition(observat
     assert (close.measures.transition[starboard, 0] == costs.TRANSITION_SIDE_SWITCH).any()
     np.testing.assert_array_equal(close.costs["transition"],
                                   PARAMS.kappa_tc * (close.measures.transition != 0).any(axis=1))
+
+
+Own = tuple[float, float, float, float]
+Target = tuple[str, float, float, float, float]
+
+
+def slower_vessel_ahead(ahead_m: float) -> tuple[Own, Target]:
+    """The own ship (8 m/s, course 015°) and a vessel at 3 m/s on course 000° dead ahead of her, ``ahead_m`` off:
+    the own ship overtakes it from its port quarter (aspect −165°)."""
+    b = math.radians(15.0)
+    return (0.0, 0.0, 15.0, U), ("TS1", ahead_m * math.cos(b), ahead_m * math.sin(b), 0.0, 3.0)
+
+
+def test_crossing_the_track_of_a_vessel_overtaken_far_ahead_is_no_transition(observation_of):
+    # overtaking, an alteration to starboard crosses the track of the slower vessel 1.6 km ahead, far astern of it,
+    # and passes it on its starboard side: it does not embarrass it (Rule 13 asks the overtaking vessel to keep out
+    # of the way, on either side); Hagen et al. 2018 charge "switching sides" only within d_close
+    own, ts1 = slower_vessel_ahead(1600.0)
+    far = plan(observation_of(own, [ts1]), NOMINAL_MEMORY, PARAMS)
+    assert [enc.SITUATIONS[int(s)] for s in far.encounter.situation] == ["overtaking"] and far.assessed[0]
+    assert far.encounter.range_m[0] > far.safe_distance_m[0] + PARAMS.d_close_m - PARAMS.d_safe_m
+    assert math.degrees(abs(float(far.encounter.aspect_rad[0]))) < 180.0 - math.degrees(PARAMS.side_deadband_rad)
+    starboard = far.course_offsets_rad > 0.0
+    assert float(far.encounter.aspect_rad[0]) < 0.0  # the own ship is on its port side ...
+    assert (far.measures.aspect_at_cpa_rad[starboard, 0] >= 0.0).any()  # ... some pass it on its other side ...
+    assert not (far.measures.transition[:, 0] == costs.TRANSITION_SIDE_SWITCH).any()  # ... at no cost
+    # 260 m off, inside the ring, crossing close astern of it to its other side is a transition again
+    own, ts1 = slower_vessel_ahead(260.0)
+    close = plan(observation_of(own, [ts1]), NOMINAL_MEMORY, PARAMS)
+    assert close.encounter.range_m[0] < close.safe_distance_m[0] + PARAMS.d_close_m - PARAMS.d_safe_m
+    assert (close.measures.transition[starboard, 0] == costs.TRANSITION_SIDE_SWITCH).any()
 
 
 def test_with_an_overtaker_far_astern_and_a_head_on_vessel_the_run_keeps_clear_of_both(scenario_of):

@@ -1,9 +1,11 @@
 """The loop that skips inactive plans (``simulate(skip_inactive=True)``: the batch, the explanation's look-ahead)
 runs exactly as the one that makes every plan (``colav-explain run``, the page).
 
-gen-multi-ferry-s2027-001 is the case that parted them: the skipped plans reset the memory to nominal and forgot
+gen-multi-ferry-s2027-001 was the case that parted them: the skipped plans reset the memory to nominal and forgot
 two crossers passed after being in play, so at 915 s the skipping loop assessed them again and turned 60° to port
-where the full loop stayed on its route (the own tracks 689 m apart by the end).
+where the full loop stayed on its route (the own tracks 689 m apart by the end). Since a vessel overtaken far ahead
+costs no "switching sides" (docs/planner.md change 19) that run stays active to its end and skips no plan; the first
+case is now gen-multi-ferry-s7-009, whose 51 skipped plans carry targets passed after being in play.
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ from colav_explain.scenario.io import parse_scenario
 from colav_explain.scenario.model import Scenario
 from colav_explain.sim.world import Steps
 
-CASES = [("multi", 2027, 1, "ferry"), ("multi", 7, 3, "telemetron"), ("head-on", 2027, 2, "telemetron"),
+CASES = [("multi", 7, 9, "ferry"), ("multi", 7, 3, "telemetron"), ("head-on", 2027, 2, "telemetron"),
          ("crossing-stand-on", 2027, 4, "ferry"), ("overtaken", 2027, 5, "telemetron")]
 
 

@@ -261,17 +261,19 @@ def _port_turns_against(violation: NDArray[np.int64], seen: NDArray[np.bool_], s
 
 
 @njit(cache=True)
-def _without_side_switches_far_astern(transition: NDArray[np.int64], far: NDArray[np.bool_],
-                                      situation: NDArray[np.int64]) -> None:
-    """Being overtaken, "switching sides" counts only while the overtaker is within the Rule 7 ring d_close,i.
+def _without_far_side_switches(transition: NDArray[np.int64], far: NDArray[np.bool_],
+                               situation: NDArray[np.int64]) -> None:
+    """Overtaking or overtaken, "switching sides" counts only while the other vessel is within the ring d_close,i.
 
-    ``far`` (n_targets,) marks the targets outside d_close,i now. Hagen et al. 2018 (the Autosea SB-MPC) enter the
-    being-overtaken state, and with it this transition, only for an obstacle within d_close: an alteration across
-    the track of a vessel still far astern does not embarrass it (Rule 13 leaves it the whole room to keep out of
-    the way); across its bow once it is close, it does. Writes the (k, i) ``transition`` codes in place.
+    ``far`` (n_targets,) marks the targets outside d_close,i now. The Hagen-2018 transitional cost enters the
+    overtaking and being-overtaken states, and with them this transition, only for an obstacle within d_close (the
+    Autosea SB-MPC the being-overtaken one, the PSB-MPC library both; docs/planner.md change 19): an
+    alteration across the track of a vessel still far astern does not embarrass it (Rule 13 leaves it the whole
+    room to keep out of the way), nor, overtaking, one across the track of a vessel far ahead, well astern of it;
+    across its bow, or close astern of it, once it is close, it does. Writes the (k, i) ``transition`` codes in place.
     """
     for i in range(far.shape[0]):
-        if far[i] and situation[i] == enc.OVERTAKEN:
+        if far[i] and (situation[i] == enc.OVERTAKEN or situation[i] == enc.OVERTAKING):
             for k in range(transition.shape[0]):
                 if transition[k, i] == TRANSITION_SIDE_SWITCH:
                     transition[k, i] = NO_TRANSITION

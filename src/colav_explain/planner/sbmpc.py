@@ -632,7 +632,8 @@ def _decide_kernel(measured: Array, side_at_cpa: NDArray[np.int64], crosses_ahea
        the same predictions and CPAs are judged again (``cost._rules``: only the violations and transitions change).
     2. Port turns towards hazard-only targets on a collision course (straight-line CPA inside the Rule 7 ring
        d_close,i that only the time window keeps from assessment; Rule 14(a), 17(c); ``cost._port_turns_against``),
-       and no "switching sides" with an overtaker outside d_close,i (``cost._without_side_switches_far_astern``).
+       and no "switching sides" with a vessel overtaking or overtaken outside d_close,i
+       (``cost._without_far_side_switches``).
     3. Active when a target is assessed or hazard-only or the last change is recent; while a maneuver is in force,
        leaving it pays the switching cost, not at the plan where a speed reduction is released (Rule 8(e): a target
        in play first passed and clear, or a release ``due`` from an earlier plan, the next action chosen afresh)
@@ -681,7 +682,7 @@ def _decide_kernel(measured: Array, side_at_cpa: NDArray[np.int64], crosses_ahea
     if any_hazard_only:
         costs._port_turns_against(rules[0], on_course, situation, values[RELATIVE_BEARING], values[ASPECT],
                                   course_offsets_rad)
-    costs._without_side_switches_far_astern(rules[1], far, situation)
+    costs._without_far_side_switches(rules[1], far, situation)
     active = assessed.any() or any_hazard_only or recent
     if not active:
         last_offset_rad, last_factor = 0.0, 1.0
