@@ -14,7 +14,7 @@ from colav_explain.pipeline import run_scenario
 from colav_explain.planner import cost as costs
 from colav_explain.planner import encounter as enc
 from colav_explain.planner.params import SbmpcParams
-from colav_explain.planner.sbmpc import NOMINAL_MEMORY, PlannerMemory, plan
+from colav_explain.planner.sbmpc import NOMINAL_MEMORY, PlannerMemory, PlanResult, plan
 from colav_explain.scenario.model import Scenario
 from colav_explain.seamanship import run_figures
 from colav_explain.sim.state import Observation
@@ -24,6 +24,11 @@ PARAMS = SbmpcParams()
 U = 8.0
 HEAD_ON = ("TS2", 2600.0, 20.0, 180.0, U)
 """A head-on vessel 2.6 km ahead: the own ship gives way (Rule 14), which lifts 17(a)(i) towards an overtaker."""
+
+
+def ring_m(p: PlanResult) -> float:
+    """The Rule 7 ring d_close,i of the plan's first target (m): its safety distance widened by d_close − d_safe."""
+    return float(p.safe_distance_m[0]) + PARAMS.d_close_m - PARAMS.d_safe_m
 
 
 def overtaker(astern_m: float) -> tuple[str, float, float, float, float]:
@@ -38,14 +43,13 @@ def test_crossing_the_track_of_an_overtaker_far_astern_is_no_transition(observat
     far = plan(observation_of((0.0, 0.0, 0.0, U), [overtaker(1900.0), HEAD_ON]), NOMINAL_MEMORY, PARAMS)
     assert [enc.SITUATIONS[int(s)] for s in far.encounter.situation] == ["overtaken", "head-on"]
     assert far.assessed.all()
-    ring = far.safe_distance_m[0] + PARAMS.d_close_m - PARAMS.d_safe_m
-    assert far.encounter.range_m[0] > ring
+    assert far.encounter.range_m[0] > ring_m(far)
     assert not (far.measures.transition[:, 0] == costs.TRANSITION_SIDE_SWITCH).any()
     # the seamanlike answer: a substantial alteration to starboard at full speed, not slowing in front of it
     assert far.chosen_course_offset_rad >= math.radians(30.0) and far.chosen_speed_factor == 1.0
     # 290 m off, inside the ring, the same alteration across its bow is a transition again
     close = plan(observation_of((0.0, 0.0, 0.0, U), [overtaker(240.0), HEAD_ON]), NOMINAL_MEMORY, PARAMS)
-    assert close.encounter.range_m[0] < close.safe_distance_m[0] + PARAMS.d_close_m - PARAMS.d_safe_m
+    assert close.encounter.range_m[0] < ring_m(close)
     starboard = close.course_offsets_rad > 0.0
     assert (close.measures.transition[starboard, 0] == costs.TRANSITION_SIDE_SWITCH).any()
     np.testing.assert_array_equal(close.costs["transition"],
@@ -66,11 +70,11 @@ def slower_vessel_ahead(ahead_m: float) -> tuple[Own, Target]:
 def test_crossing_the_track_of_a_vessel_overtaken_far_ahead_is_no_transition(observation_of):
     # overtaking, an alteration to starboard crosses the track of the slower vessel 1.6 km ahead, far astern of it,
     # and passes it on its starboard side: it does not embarrass it (Rule 13 asks the overtaking vessel to keep out
-    # of the way, on either side); Hagen et al. 2018 charge "switching sides" only within d_close
+    # of the way, on either side); the PSB-MPC library's Hagen-2018 cost charges "switching sides" only within d_close
     own, ts1 = slower_vessel_ahead(1600.0)
     far = plan(observation_of(own, [ts1]), NOMINAL_MEMORY, PARAMS)
     assert [enc.SITUATIONS[int(s)] for s in far.encounter.situation] == ["overtaking"] and far.assessed[0]
-    assert far.encounter.range_m[0] > far.safe_distance_m[0] + PARAMS.d_close_m - PARAMS.d_safe_m
+    assert far.encounter.range_m[0] > ring_m(far)
     assert math.degrees(abs(float(far.encounter.aspect_rad[0]))) < 180.0 - math.degrees(PARAMS.side_deadband_rad)
     starboard = far.course_offsets_rad > 0.0
     assert float(far.encounter.aspect_rad[0]) < 0.0  # the own ship is on its port side ...
@@ -79,7 +83,7 @@ def test_crossing_the_track_of_a_vessel_overtaken_far_ahead_is_no_transition(obs
     # 260 m off, inside the ring, crossing close astern of it to its other side is a transition again
     own, ts1 = slower_vessel_ahead(260.0)
     close = plan(observation_of(own, [ts1]), NOMINAL_MEMORY, PARAMS)
-    assert close.encounter.range_m[0] < close.safe_distance_m[0] + PARAMS.d_close_m - PARAMS.d_safe_m
+    assert close.encounter.range_m[0] < ring_m(close)
     assert (close.measures.transition[starboard, 0] == costs.TRANSITION_SIDE_SWITCH).any()
 
 
